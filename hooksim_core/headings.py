@@ -19,6 +19,8 @@ theta_from + pi - psi:
 from __future__ import annotations
 
 import math
+from collections import deque
+from dataclasses import dataclass, field
 
 TWO_PI = 2.0 * math.pi
 
@@ -58,3 +60,45 @@ def compass_to_enu_rad(compass_deg: float) -> float:
 def enu_to_compass_deg(enu_rad: float) -> float:
     """An ENU angle [rad] as a nautical direction (clockwise from North) in [0, 360) [deg]."""
     return math.degrees(wrap_2pi(math.pi / 2.0 - enu_rad))
+
+
+@dataclass
+class MeanHeading:
+    """The ship's mean yaw over the last ``window_s`` of stamped yaw samples (circular mean).
+
+    Capability tables hold limits per mean heading: the wave-frequency yaw motion (a few degrees in beam
+    seas) is part of the simulated response, not a change of heading, and averaging it out makes the
+    advice depend on the heading rather than on which yaw sample arrived last.
+
+    The window ends at the newest stamp seen (samples may arrive a little out of order); ``window_s`` = 0
+    keeps only the newest sample.  A stamp more than a window older than the newest (a clock reset, a
+    replayed log starting again) starts the history afresh.
+    """
+
+    window_s: float = 60.0
+    samples: deque[tuple[float, float]] = field(default_factory=deque)  # (stamp [s], yaw [rad])
+    newest_s: float = -math.inf
+
+    def add(self, stamp_s: float, yaw_rad: float) -> None:
+        """Add one yaw sample [rad] (REP-103, ENU) stamped ``stamp_s`` [s]; non-finite values are ignored."""
+        if not (math.isfinite(stamp_s) and math.isfinite(yaw_rad)):
+            return
+        if stamp_s < self.newest_s - self.window_s:
+            self.samples.clear()
+            self.newest_s = -math.inf
+        self.samples.append((stamp_s, yaw_rad))
+        self.newest_s = max(self.newest_s, stamp_s)
+        while self.samples and self.samples[0][0] < self.newest_s - self.window_s:
+            self.samples.popleft()
+
+    def yaw_rad(self) -> float | None:
+        """Circular mean of the samples in the window, in [-pi, pi) [rad]; None without samples (and the
+        newest sample when the yaws spread evenly round the circle, a full turn within the window)."""
+        inside = [yaw for stamp, yaw in self.samples if stamp >= self.newest_s - self.window_s]
+        if not inside:
+            return None
+        s = math.fsum(math.sin(yaw) for yaw in inside)
+        c = math.fsum(math.cos(yaw) for yaw in inside)
+        if math.hypot(s, c) < 1e-6 * len(inside):
+            return wrap_pi(self.samples[-1][1])
+        return wrap_pi(math.atan2(s, c))

@@ -1,6 +1,7 @@
 """The capability advisor: GO / NO_GO / UNKNOWN for the current sea state, heading and lift.
 
-Subscribes to ``sea_state/estimate`` (hooksim_msgs/SeaState), ``ship/pose`` (for the ship's yaw) and
+Subscribes to ``sea_state/estimate`` (hooksim_msgs/SeaState), ``ship/pose`` (the ship's yaw: the mean over
+the last ``heading_window_s`` of pose stamps, :class:`hooksim_core.headings.MeanHeading`) and
 ``lift/config`` (hooksim_msgs/LiftConfig, latched); publishes ``advice`` (hooksim_msgs/CapabilityAdvice,
 latched: RELIABLE, TRANSIENT_LOCAL, depth 1) on every estimate and every ``publish_period_s`` (wall clock),
 and ``/diagnostics``.  The decision is ``hooksim_core.advisor.advise``.
@@ -50,6 +51,7 @@ from hooksim_core.advisor import (
 )
 from hooksim_core.capability_table import read_capability_table
 from hooksim_core.errors import HooksimError, InputError
+from hooksim_core.headings import MeanHeading
 from hooksim_ros.common import (
     ERROR,
     LATCHED_QOS,
@@ -165,6 +167,15 @@ class CapabilityAdvisor(Node):
         declare(
             self, "alpha_factor", 1.0, "DNV-ST-N001 alpha factor on the limiting Hs [-]", low=0.01, high=1.0
         )
+        window = declare(
+            self,
+            "heading_window_s",
+            60.0,
+            "the ship heading is the mean yaw over this span of ship/pose stamps (0 = the latest pose) [s]",
+            low=0.0,
+            high=3600.0,
+            read_only=True,
+        )
         declare(self, "heading_step_deg", 1.0, "grid of the best-heading search [deg]", low=0.1, high=45.0)
         period = declare(
             self, "publish_period_s", 1.0, "advice heartbeat (wall clock) [s]", low=0.05, high=60.0
@@ -178,7 +189,7 @@ class CapabilityAdvisor(Node):
         self.workers: list[subprocess.Popen] = []  # table computations (hooksim_ros.table_worker)
         self.current_config: dict | None = None  # from lift/config; None before the first
         self.estimate: SeaStateEstimate | None = None
-        self.ship_yaw: float | None = None
+        self.heading = MeanHeading(window_s=window)
         self.status = UNKNOWN
         self.last_advice: Advice | None = None
         self.published = 0
@@ -233,7 +244,7 @@ class CapabilityAdvisor(Node):
 
     def _on_pose(self, msg: PoseStamped) -> None:
         q = msg.pose.orientation
-        self.ship_yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
+        self.heading.add(stamp_to_s(msg.header.stamp), yaw_from_quaternion(q.x, q.y, q.z, q.w))
 
     def _on_lift_config(self, msg: LiftConfig) -> None:
         config = lift_config(msg.crane_tip_ship_m, msg.rope_length_m, msg.load_mass_kg)
@@ -364,7 +375,7 @@ class CapabilityAdvisor(Node):
         advice = advise(
             prepared,
             self.estimate,
-            self.ship_yaw,
+            self.heading.yaw_rad(),
             now_s(self),
             self.settings,
             self.status,

@@ -6,7 +6,9 @@ QoS (README, "ROS 2 topics"):
 - ``LATCHED_QOS``: state that a late subscriber must still get (advice, true sea state, lift config):
   RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1.
 - ``STREAM_QOS``: periodic streams (poses, load state, estimates, diagnostics): RELIABLE, VOLATILE,
-  KEEP_LAST 10.  A RELIABLE publisher serves both reliable and best-effort subscribers.
+  KEEP_LAST 100.  A RELIABLE publisher serves both reliable and best-effort subscribers; the deep history
+  lets a reliable reader (a recorder) catch up on the bursts a fast-forwarded simulator sends on a busy
+  machine (with 10, 2.5 % of the demo's stream samples were overwritten before the recorder had them).
 - ``SENSOR_SUB_QOS``: how our nodes subscribe to streams: BEST_EFFORT, KEEP_LAST 10, which matches any
   publisher (REP-2003: subscribers of sensor data use best effort).
 """
@@ -37,7 +39,7 @@ LATCHED_QOS = QoSProfile(
 )
 STREAM_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
-    depth=10,
+    depth=100,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )

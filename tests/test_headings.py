@@ -5,6 +5,7 @@ import math
 import pytest
 
 from hooksim_core.headings import (
+    MeanHeading,
     compass_to_enu_rad,
     encounter_angle_rad,
     enu_to_compass_deg,
@@ -56,3 +57,36 @@ def test_wrapping_ranges() -> None:
 def test_compass_and_enu(compass: float, enu: float) -> None:
     assert math.isclose(wrap_pi(compass_to_enu_rad(compass) - D(enu)), 0.0, abs_tol=1e-12)
     assert enu_to_compass_deg(D(enu)) == pytest.approx(compass % 360.0)
+
+
+def test_mean_heading_averages_the_wave_frequency_yaw_across_the_wrap() -> None:
+    """A ship heading West (yaw -pi = pi) yawing +-5 deg in waves: the mean is West, not 0 (the naive mean
+    of angles either side of +-pi)."""
+    heading = MeanHeading(window_s=60.0)
+    for k in range(240):  # 2 Hz, 120 s, a 9 s yaw oscillation
+        t = 0.5 * k
+        heading.add(t, wrap_pi(math.pi + D(5.0) * math.sin(2 * math.pi * t / 9.0)))
+    assert abs(wrap_pi(heading.yaw_rad() - math.pi)) < D(0.3)
+    assert all(stamp >= 119.5 - 60.0 for stamp, _ in heading.samples)  # only the window is kept
+
+
+def test_mean_heading_follows_a_turn_and_restarts_after_a_clock_jump() -> None:
+    heading = MeanHeading(window_s=10.0)
+    assert heading.yaw_rad() is None
+    for t in range(20):
+        heading.add(float(t), 0.0)
+    for t in range(20, 40):
+        heading.add(float(t), D(90.0))  # turned North: the old heading leaves the window
+    assert heading.yaw_rad() == pytest.approx(D(90.0))
+    heading.add(38.5, D(80.0))  # a little out of order: kept, the window still ends at 39 s
+    assert heading.yaw_rad() == pytest.approx(D(90.0 - 10.0 / 12.0), abs=1e-4)
+    heading.add(float("nan"), 1.0)  # ignored
+    heading.add(0.0, D(-90.0))  # a replayed log starting again: the history starts afresh
+    assert heading.yaw_rad() == pytest.approx(D(-90.0))
+
+
+def test_mean_heading_window_zero_is_the_latest_sample() -> None:
+    heading = MeanHeading(window_s=0.0)
+    heading.add(1.0, 0.3)
+    heading.add(2.0, -0.2)
+    assert heading.yaw_rad() == pytest.approx(-0.2)

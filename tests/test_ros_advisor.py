@@ -71,8 +71,11 @@ def sea_state(hs: float, tp: float, direction: float, stamp_s: float) -> Any:
 
 
 def pose(yaw: float) -> Any:
+    from hooksim_ros.common import s_to_stamp
+
     PoseStamped = messages()[3]
     msg = PoseStamped()
+    msg.header.stamp = s_to_stamp(time.time())
     msg.header.frame_id = "world"
     msg.pose.orientation.z = math.sin(yaw / 2)
     msg.pose.orientation.w = math.cos(yaw / 2)
@@ -118,7 +121,8 @@ CASES = [
 
 
 def test_advisor_over_dds(table_file: str) -> None:
-    """One advisor (heartbeat 60 s, so that every advice answers something we did):
+    """One advisor (heartbeat 60 s, so that every advice answers something we did; the heading is the
+    latest pose's yaw):
 
     1. the decisions for the table of cases, each from an estimate published over DDS;
     2. a late subscriber gets the latched advice at once;
@@ -135,7 +139,9 @@ def test_advisor_over_dds(table_file: str) -> None:
         poses = ros.node.create_publisher(PoseStamped, "ship/pose", stream)
         configs = ros.node.create_publisher(LiftConfig, "lift/config", latched)
         with node_child(
-            ADVISOR, ["-p", f"table_file:={table_file}", "-p", "publish_period_s:=60.0"]
+            # heading_window_s 0: each case's heading is its own pose's yaw.
+            ADVISOR,
+            ["-p", f"table_file:={table_file}", "-p", "publish_period_s:=60.0", "-p", "heading_window_s:=0."],
         ) as child:
             # The advisor publishes at once: no estimate yet.
             assert ros.spin_until(lambda: bool(received), 20), child.describe()

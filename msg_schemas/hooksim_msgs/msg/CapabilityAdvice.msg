@@ -38,7 +38,7 @@ float64 utilisation
 string governing_criterion
 
 # Relative wave heading: the wave encounter angle mu in [0, 2 pi) [rad], from the estimate's direction
-# and the ship's yaw. 0 = waves from astern (following seas), pi/2 = beam waves from starboard,
+# and the ship's mean yaw (over the advisor's heading_window_s). 0 = waves from astern (following seas), pi/2 = beam waves from starboard,
 # pi = head seas, 3 pi/2 = beam waves from port. NaN when not available.
 float64 encounter_angle_rad
 
