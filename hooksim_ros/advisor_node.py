@@ -6,8 +6,9 @@ the last ``heading_window_s`` of pose stamps, :class:`hooksim_core.headings.Mean
 latched: RELIABLE, TRANSIENT_LOCAL, depth 1) on every estimate and every ``publish_period_s`` (wall clock),
 and ``/diagnostics``.  The decision is ``hooksim_core.advisor.advise``.
 
-Capability tables: ``table_file`` (default: the case study's PLACEHOLDER table shipped in
-``hooksim_ros/data``) is used for the lift configuration written in it (any lift, if it names none).
+Capability tables: ``table_file`` (default: the case study's table shipped in ``hooksim_ros/data``, computed
+with ``hooksim capability``, see ``hooksim_ros/data/README.md``) is used for the lift configuration written
+in it (any lift, if it names none).
 When ``lift/config`` names a configuration without a table, or ``table_file`` is empty, a table is computed
 in the background by ``table_function`` ("module:function", called as ``function(vessel, lift)`` or with
 ``progress=callback(fraction)`` if it takes one, returning a CapabilityTable), in a child process
@@ -70,13 +71,13 @@ from hooksim_ros.common import (
     stamp_to_s,
 )
 
-PLACEHOLDER_TABLE = "case_study_capability_PLACEHOLDER.json"
+CASE_STUDY_TABLE = "case_study_capability.json"
 DEFAULT_TABLE_FUNCTION = "hooksim_core.analysis:capability_table"
 
 
-def placeholder_table_path() -> str:
-    """The hand-made PLACEHOLDER capability table of the case study shipped with hooksim_ros."""
-    return str(resources.files("hooksim_ros") / "data" / PLACEHOLDER_TABLE)
+def case_study_table_path() -> str:
+    """The case study's capability table shipped with hooksim_ros (hooksim_ros/data/README.md)."""
+    return str(resources.files("hooksim_ros") / "data" / CASE_STUDY_TABLE)
 
 
 def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
@@ -140,9 +141,9 @@ class CapabilityAdvisor(Node):
         table_file = declare(
             self,
             "table_file",
-            placeholder_table_path(),
+            case_study_table_path(),
             "capability table (hooksim-capability/1); '' = compute one for the current lift at start-up "
-            "(default: the case study's hand-made PLACEHOLDER table)",
+            "(default: the case study's)",
             read_only=True,
         )
         self.table_function = declare(

@@ -3,19 +3,16 @@
 The suite runs as separate processes (:mod:`hooksim_ros.launcher`): the simulator follows the built-in
 scenario (the weather builds up over two hours) faster than real time and publishes ``/clock``; the
 sea-state source measures the same scenario like a wave radar (with noise); the capability advisor (on the
-case study's PLACEHOLDER table) publishes its advice.  This process listens to ``advice`` and ``/clock`` and
+case study's computed table) publishes its advice.  This process listens to ``advice`` and ``/clock`` and
 prints a line whenever the advice's status changes, with the simulated time and the reason.  It ends when
 the simulator reaches the end of the scenario.
 
-Recording: ``--record FILE.mcap`` starts the MCAP recorder (issue 9) as one more process, with the command
-line from ``hooksim_ros.recorder.demo_command(path)`` (every topic, sim-time log time, stops cleanly on
-SIGINT); without that function the demo says that nothing is recorded.
+Recording: ``--record FILE.mcap`` starts the MCAP recorder as one more process, with the command line from
+``hooksim_ros.recorder.demo_command(path)`` (every topic, sim-time log time, stops cleanly on SIGINT).
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 import os
 import signal
@@ -118,13 +115,9 @@ def _recorder_command(path: str | None) -> tuple[list[str] | None, str]:
     """(the recorder's command line or None, what to say about recording)."""
     if path is None:
         return None, "recording: off (use --record FILE.mcap)"
-    if importlib.util.find_spec("hooksim_ros.recorder") is None:
-        return None, f"recording: hooksim_ros.recorder does not exist yet (issue 9): {path} is NOT written"
-    recorder = importlib.import_module("hooksim_ros.recorder")
-    make = getattr(recorder, "demo_command", None)
-    if make is None:
-        return None, f"recording: hooksim_ros.recorder has no demo_command(path): {path} is NOT written"
-    return list(make(path)), f"recording: MCAP log {os.path.abspath(path)}"
+    from hooksim_ros.recorder import demo_command
+
+    return list(demo_command(path)), f"recording: MCAP log {os.path.abspath(path)}"
 
 
 def run_demo(
@@ -168,7 +161,7 @@ def run_demo(
     )
     print(
         "  ship heading East (yaw 0 deg ENU), waves from the south-south-east (about 15 deg forward of the "
-        "starboard beam); capability table: the case study's hand-made PLACEHOLDER"
+        "starboard beam); capability table: the case study's (hooksim capability, 5 x 10,000 s per cell)"
     )
     print(f"  {record_note}")
     print(f"  node parameters: {params}; ROS logs: {log_dir}")

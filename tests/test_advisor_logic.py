@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -22,6 +23,9 @@ from hooksim_core.advisor import (
 from hooksim_core.capability_table import CapabilityTable, read_capability_table
 from hooksim_core.errors import InputError
 from hooksim_core.headings import encounter_angle_rad
+
+# The advisor's default table (the path hooksim_ros.advisor_node uses, without importing rclpy here).
+CASE_STUDY_TABLE = str(resources.files("hooksim_ros") / "data" / "case_study_capability.json")
 
 D = math.radians
 NOW = 10_000.0
@@ -185,7 +189,7 @@ def test_best_heading_prefers_the_nearest_of_equal_limits() -> None:
 
 
 def test_interpolation_agrees_with_the_table() -> None:
-    table = read_capability_table("hooksim_ros/data/case_study_capability_PLACEHOLDER.json")
+    table = read_capability_table(CASE_STUDY_TABLE)
     prepared = prepare_table(table)
     rng = np.random.default_rng(8)
     for _ in range(50):
@@ -196,11 +200,20 @@ def test_interpolation_agrees_with_the_table() -> None:
     assert limits_over_angles(prepared, 3.0, np.array([0.0])) is None
 
 
-def test_placeholder_table_is_labelled_and_plausible() -> None:
-    table = read_capability_table("hooksim_ros/data/case_study_capability_PLACEHOLDER.json")
-    assert table.provenance["placeholder"] is True
-    assert "PLACEHOLDER" in table.provenance["note"]
-    assert 1.0 <= np.nanmin(table.limiting_hs_m) and np.nanmax(table.limiting_hs_m) <= 3.5
+def test_the_shipped_case_study_table_is_computed_and_beam_seas_govern() -> None:
+    """The advisor's default table: computed by hooksim capability for the case-study lift, limits smallest
+    in beam seas and falling with the period towards the roll resonance (Figs. 6 and 7)."""
+    table = read_capability_table(CASE_STUDY_TABLE)
+    assert table.provenance["command"] == "hooksim capability" and "placeholder" not in table.provenance
+    assert table.provenance["seeds"] == 5 and table.provenance["duration_s"] == 10_000.0
+    assert table.lift_config["rope_length_m"] == 31.0
+    mu = np.degrees(table.encounter_angle_rad)
+    beam, head = list(mu).index(90.0), list(mu).index(180.0)
+    for limits in table.limiting_hs_m:  # per criterion (Tp, mu)
+        assert np.all(np.isfinite(limits[1:]))
+        assert np.all(limits[1:, beam] < limits[1:, head])  # Tp 5 s head seas: "limit above 10 m"
+        assert np.all(np.diff(limits[:6, beam]) < 0)  # Tp 5 .. 10 s
+        assert 0.4 < np.nanmin(limits) and np.max(limits[1:]) < 5.0
 
 
 @pytest.mark.parametrize(

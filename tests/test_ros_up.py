@@ -17,7 +17,7 @@ UP = "import sys; from hooksim_core.cli import main; sys.exit(main(sys.argv[1:])
 PARAMS = """\
 simulator:
   ros__parameters:
-    hs_m: 1.2
+    hs_m: 0.5
     tp_s: 8.0
     wave_direction_from_deg: -90.0
     output_rate_hz: 10.0
@@ -57,16 +57,16 @@ def test_up_starts_the_suite_exchanges_and_stops_cleanly_on_sigint(tmp_path) -> 
                 pids[name] = int(m.group(1))
 
             # The chain works across the processes: simulator (sea_state/true, ship/pose) -> sea-state
-            # source (sea_state/estimate) -> advisor (advice).  Hs 1.2 m in beam seas from starboard
-            # (waves from the South, ship heading East), Tp 8 s: within the placeholder table's limit.
+            # source (sea_state/estimate) -> advisor (advice).  Hs 0.5 m in beam seas from starboard
+            # (waves from the South, ship heading East), Tp 8 s: within the case-study table's limit (0.86 m).
             # (The first advice may still lack the ship's heading: the heartbeat brings the next.)
             def answered() -> bool:
                 return any(
-                    m.measured_hs_m == pytest.approx(1.2) and m.status == CapabilityAdvice.GO for m in advice
+                    m.measured_hs_m == pytest.approx(0.5) and m.status == CapabilityAdvice.GO for m in advice
                 )
 
             assert ros.spin_until(answered, 30), up.describe() + "\n" + "\n".join(m.reason for m in advice)
-            last = next(m for m in reversed(advice) if m.measured_hs_m == pytest.approx(1.2))
+            last = next(m for m in reversed(advice) if m.measured_hs_m == pytest.approx(0.5))
             assert last.status == CapabilityAdvice.GO, last.reason
             assert last.encounter_angle_rad == pytest.approx(1.5708, abs=0.05)
             assert all(alive(pid) for pid in pids.values())

@@ -79,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the onboard advisory demo: two simulated hours of building weather (ROS 2 suite)",
         description="Run the ROS 2 suite on the built-in scenario (the weather builds up over two hours) "
         "faster than real time and print the timeline of the capability advice (GO -> NO_GO with reasons). "
-        "The capability table is the case study's hand-made PLACEHOLDER until the analyses compute one.",
+        "The capability table is the case study's, computed with hooksim capability.",
     )
     demo.add_argument(
         "--time-scale",
@@ -100,7 +100,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     demo.add_argument(
         "--record",
         metavar="FILE.mcap",
-        help="record the topics to an MCAP log (needs the recorder, hooksim_ros.recorder; until it "
-        "exists this says so and records nothing)",
+        help="record every topic to an MCAP log (log time = the simulator's /clock)",
     )
     demo.set_defaults(handler=cmd_demo)
