@@ -64,18 +64,21 @@ def enu_to_compass_deg(enu_rad: float) -> float:
 
 @dataclass
 class MeanHeading:
-    """The ship's mean yaw over the last ``window_s`` of stamped yaw samples (circular mean).
+    """The ship's mean yaw over ``window_s`` of stamped yaw samples (circular mean), at any time within the
+    last ``keep_s``.
 
     Capability tables hold limits per mean heading: the wave-frequency yaw motion (a few degrees in beam
-    seas) is part of the simulated response, not a change of heading, and averaging it out makes the
-    advice depend on the heading rather than on which yaw sample arrived last.
+    seas) is part of the simulated response, not a change of heading.  The advisor asks for the heading
+    over the window ending at a sea-state estimate's stamp: the heading while the waves were measured, and a
+    function of the stamps alone, so that replaying a log gives the same advice whatever the order in which
+    the messages arrive.
 
-    The window ends at the newest stamp seen (samples may arrive a little out of order); ``window_s`` = 0
-    keeps only the newest sample.  A stamp more than a window older than the newest (a clock reset, a
-    replayed log starting again) starts the history afresh.
+    A stamp more than ``keep_s`` older than the newest (a clock reset, a replayed log starting again)
+    starts the history afresh.
     """
 
     window_s: float = 60.0
+    keep_s: float = 3600.0
     samples: deque[tuple[float, float]] = field(default_factory=deque)  # (stamp [s], yaw [rad])
     newest_s: float = -math.inf
 
@@ -83,22 +86,27 @@ class MeanHeading:
         """Add one yaw sample [rad] (REP-103, ENU) stamped ``stamp_s`` [s]; non-finite values are ignored."""
         if not (math.isfinite(stamp_s) and math.isfinite(yaw_rad)):
             return
-        if stamp_s < self.newest_s - self.window_s:
+        if stamp_s < self.newest_s - self.keep_s:
             self.samples.clear()
             self.newest_s = -math.inf
         self.samples.append((stamp_s, yaw_rad))
         self.newest_s = max(self.newest_s, stamp_s)
-        while self.samples and self.samples[0][0] < self.newest_s - self.window_s:
+        while self.samples and self.samples[0][0] < self.newest_s - self.keep_s:
             self.samples.popleft()
 
-    def yaw_rad(self) -> float | None:
-        """Circular mean of the samples in the window, in [-pi, pi) [rad]; None without samples (and the
-        newest sample when the yaws spread evenly round the circle, a full turn within the window)."""
-        inside = [yaw for stamp, yaw in self.samples if stamp >= self.newest_s - self.window_s]
-        if not inside:
+    def yaw_rad(self, at_s: float | None = None) -> float | None:
+        """Circular mean in [-pi, pi) [rad] of the samples stamped in [at_s - window_s, at_s] (``at_s``
+        default: the newest stamp).  Without samples there, the sample nearest to ``at_s`` (so
+        ``window_s`` = 0 is the pose at that time); with none at all, None.  The sums are exactly rounded
+        (math.fsum): the result does not depend on the order the samples came in."""
+        if not self.samples:
             return None
+        at = self.newest_s if at_s is None or not math.isfinite(at_s) else at_s
+        inside = [yaw for stamp, yaw in self.samples if at - self.window_s <= stamp <= at]
+        if not inside:
+            return wrap_pi(min(self.samples, key=lambda sample: (abs(sample[0] - at), sample[0]))[1])
         s = math.fsum(math.sin(yaw) for yaw in inside)
         c = math.fsum(math.cos(yaw) for yaw in inside)
-        if math.hypot(s, c) < 1e-6 * len(inside):
-            return wrap_pi(self.samples[-1][1])
+        if math.hypot(s, c) < 1e-6 * len(inside):  # spread evenly round the circle: a full turn
+            return None
         return wrap_pi(math.atan2(s, c))

@@ -1,7 +1,8 @@
 """The capability advisor: GO / NO_GO / UNKNOWN for the current sea state, heading and lift.
 
-Subscribes to ``sea_state/estimate`` (hooksim_msgs/SeaState), ``ship/pose`` (the ship's yaw: the mean over
-the last ``heading_window_s`` of pose stamps, :class:`hooksim_core.headings.MeanHeading`) and
+Subscribes to ``sea_state/estimate`` (hooksim_msgs/SeaState), ``ship/pose`` (the ship's heading: the mean
+yaw over the ``heading_window_s`` of pose stamps ending at the estimate's stamp,
+:class:`hooksim_core.headings.MeanHeading`) and
 ``lift/config`` (hooksim_msgs/LiftConfig, latched); publishes ``advice`` (hooksim_msgs/CapabilityAdvice,
 latched: RELIABLE, TRANSIENT_LOCAL, depth 1) on every estimate and every ``publish_period_s`` (wall clock),
 and ``/diagnostics``.  The decision is ``hooksim_core.advisor.advise``.
@@ -172,7 +173,8 @@ class CapabilityAdvisor(Node):
             self,
             "heading_window_s",
             60.0,
-            "the ship heading is the mean yaw over this span of ship/pose stamps (0 = the latest pose) [s]",
+            "the ship heading is the mean yaw over this span of ship/pose stamps up to the estimate's stamp "
+            "(0 = the pose at that time) [s]",
             low=0.0,
             high=3600.0,
             read_only=True,
@@ -190,7 +192,8 @@ class CapabilityAdvisor(Node):
         self.workers: list[subprocess.Popen] = []  # table computations (hooksim_ros.table_worker)
         self.current_config: dict | None = None  # from lift/config; None before the first
         self.estimate: SeaStateEstimate | None = None
-        self.heading = MeanHeading(window_s=window)
+        # poses are kept for as long as an estimate can be used
+        self.heading = MeanHeading(window_s=window, keep_s=window + self.settings.stale_after_s)
         self.status = UNKNOWN
         self.last_advice: Advice | None = None
         self.published = 0
@@ -230,6 +233,7 @@ class CapabilityAdvisor(Node):
         except InputError as exc:
             return rejected(str(exc))
         self.settings = settings
+        self.heading.keep_s = self.heading.window_s + settings.stale_after_s
         return accepted()
 
     # --------------------------------------------------------------------------------------- inputs
@@ -376,7 +380,7 @@ class CapabilityAdvisor(Node):
         advice = advise(
             prepared,
             self.estimate,
-            self.heading.yaw_rad(),
+            self.heading.yaw_rad(self.estimate.stamp_s) if self.estimate is not None else None,
             now_s(self),
             self.settings,
             self.status,

@@ -9,8 +9,8 @@ QoS (README, "ROS 2 topics"):
   KEEP_LAST 100.  A RELIABLE publisher serves both reliable and best-effort subscribers; the deep history
   lets a reliable reader (a recorder) catch up on the bursts a fast-forwarded simulator sends on a busy
   machine (with 10, 2.5 % of the demo's stream samples were overwritten before the recorder had them).
-- ``SENSOR_SUB_QOS``: how our nodes subscribe to streams: BEST_EFFORT, KEEP_LAST 10, which matches any
-  publisher (REP-2003: subscribers of sensor data use best effort).
+- ``SENSOR_SUB_QOS``: how our nodes subscribe to streams: BEST_EFFORT, KEEP_LAST 100, which matches any
+  publisher (REP-2003: subscribers of sensor data use best effort); deep enough for a simulator's bursts.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ STREAM_QOS = QoSProfile(
 )
 SENSOR_SUB_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
-    depth=10,
+    depth=100,
     reliability=ReliabilityPolicy.BEST_EFFORT,
     durability=DurabilityPolicy.VOLATILE,
 )

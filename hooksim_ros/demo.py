@@ -27,8 +27,16 @@ from hooksim_ros.launcher import SUITE, Suite, exit_code, fastdds_shm_clean
 ADVISOR_TOPIC = "advice"
 
 
-def demo_parameters(time_scale: float, duration_s: float, output_rate_hz: float, clock_start_s: float) -> str:
-    """The parameter YAML of the demo: one section per node."""
+def demo_parameters(
+    time_scale: float,
+    duration_s: float,
+    output_rate_hz: float,
+    clock_start_s: float,
+    clock_subscribers: int = 3,
+) -> str:
+    """The parameter YAML of the demo: one section per node.  The simulator holds its clock until
+    ``clock_subscribers`` subscribe to /clock: the sea-state source, the advisor, the demo's monitor (once
+    it hears the advisor) and the recorder when there is one."""
     return f"""\
 # hooksim demo parameters (written by hooksim_ros/demo.py)
 simulator:
@@ -37,7 +45,7 @@ simulator:
     duration_s: {float(duration_s)!r}
     output_rate_hz: {float(output_rate_hz)!r}
     clock_start_s: {float(clock_start_s)!r}
-    wait_for_clock_subscribers: 3  # the sea-state source, the advisor and this demo's monitor
+    wait_for_clock_subscribers: {int(clock_subscribers)}
     sea_state_scenario: demo
     ship_yaw_deg: 0.0
     seed: 1
@@ -144,10 +152,11 @@ def run_demo(
     # Simulated time 0 is stamped with this (a whole second, a little ahead of now), so that the timeline
     # knows its origin however late this process sees the first /clock.
     clock_start_s = float(math.ceil(time.time()))
-    params.write_text(
-        demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s), encoding="utf-8"
-    )
     recorder, record_note = _recorder_command(record)
+    subscribers = 3 if recorder is None else 4
+    params.write_text(
+        demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s, subscribers), encoding="utf-8"
+    )
     log_dir = os.environ.get("ROS_LOG_DIR") or os.path.join(os.path.expanduser("~"), ".ros", "log")
 
     span = (
@@ -188,13 +197,19 @@ def run_demo(
         if line is not None:
             print(line, flush=True)
 
-    node.create_subscription(CapabilityAdvice, ADVISOR_TOPIC, on_advice, LATCHED_QOS)
-    node.create_subscription(
-        Clock,
-        "/clock",
-        lambda msg: timeline.on_clock(stamp_to_s(msg.clock)),
-        QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
-    )
+    advice = node.create_subscription(CapabilityAdvice, ADVISOR_TOPIC, on_advice, LATCHED_QOS)
+    clock = None  # subscribed once the advisor is matched: the simulator holds its clock until then
+
+    def watch_clock() -> None:
+        nonlocal clock
+        if clock is None and advice.get_publisher_count() > 0:
+            clock = node.create_subscription(
+                Clock,
+                "/clock",
+                lambda msg: timeline.on_clock(stamp_to_s(msg.clock)),
+                QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
+            )
+
     previous = {sig: signal.signal(sig, suite.request_stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     start = time.monotonic()
     why = ""
@@ -203,6 +218,7 @@ def run_demo(
         suite.start()
         while True:
             executor.spin_once(timeout_sec=0.05)
+            watch_clock()
             why = suite.wait(timeout_s=0.0)
             if why != "timeout":
                 break

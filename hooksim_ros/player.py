@@ -179,7 +179,11 @@ class PlayerNode(Node):
             self.clock_publisher.publish(self._clock_msg)
 
     def all_matched(self) -> bool:
-        return all(p.get_subscription_count() > 0 for p in self.publishers_by_channel.values())
+        """Every topic played (and /clock, when it is published) has a subscriber."""
+        publishers = [*self.publishers_by_channel.values()]
+        if self.clock_publisher is not None:
+            publishers.append(self.clock_publisher)
+        return all(p.get_subscription_count() > 0 for p in publishers)
 
     def wait_for_acks(self, timeout_s: float) -> None:
         """Give reliable subscribers ``timeout_s`` [s] in all to acknowledge what was published."""

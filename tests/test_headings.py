@@ -62,31 +62,41 @@ def test_compass_and_enu(compass: float, enu: float) -> None:
 def test_mean_heading_averages_the_wave_frequency_yaw_across_the_wrap() -> None:
     """A ship heading West (yaw -pi = pi) yawing +-5 deg in waves: the mean is West, not 0 (the naive mean
     of angles either side of +-pi)."""
-    heading = MeanHeading(window_s=60.0)
-    for k in range(240):  # 2 Hz, 120 s, a 9 s yaw oscillation
+    heading = MeanHeading(window_s=60.0, keep_s=100.0)
+    for k in range(480):  # 2 Hz, 240 s, a 9 s yaw oscillation
         t = 0.5 * k
         heading.add(t, wrap_pi(math.pi + D(5.0) * math.sin(2 * math.pi * t / 9.0)))
     assert abs(wrap_pi(heading.yaw_rad() - math.pi)) < D(0.3)
-    assert all(stamp >= 119.5 - 60.0 for stamp, _ in heading.samples)  # only the window is kept
+    assert abs(wrap_pi(heading.yaw_rad(200.0) - math.pi)) < D(0.3)
+    assert all(stamp >= 239.5 - 100.0 for stamp, _ in heading.samples)  # only keep_s is kept
 
 
-def test_mean_heading_follows_a_turn_and_restarts_after_a_clock_jump() -> None:
-    heading = MeanHeading(window_s=10.0)
+def test_mean_heading_at_a_time_follows_a_turn_and_ignores_arrival_order() -> None:
+    samples = [(float(t), 0.0 if t < 20 else D(90.0)) for t in range(40)]
+    forward, shuffled = MeanHeading(window_s=10.0), MeanHeading(window_s=10.0)
+    for stamp, yaw in samples:
+        forward.add(stamp, yaw)
+    for stamp, yaw in samples[::-1][:5] + samples[:-5]:  # the last five first
+        shuffled.add(stamp, yaw)
+    assert forward.yaw_rad() == pytest.approx(D(90.0))  # the window ending at the newest stamp
+    assert forward.yaw_rad(15.0) == pytest.approx(0.0, abs=1e-15)  # before the turn
+    assert forward.yaw_rad(25.0) == pytest.approx(math.atan2(6.0, 5.0))  # 5 samples at 0, 6 at 90 deg
+    for at in (None, 15.0, 25.0, 33.3):
+        assert shuffled.yaw_rad(at) == forward.yaw_rad(at)  # bit for bit
+    assert forward.yaw_rad(1000.0) == pytest.approx(D(90.0))  # no samples there: the nearest
+
+
+def test_mean_heading_edge_cases() -> None:
+    heading = MeanHeading(window_s=0.0, keep_s=10.0)
     assert heading.yaw_rad() is None
-    for t in range(20):
-        heading.add(float(t), 0.0)
-    for t in range(20, 40):
-        heading.add(float(t), D(90.0))  # turned North: the old heading leaves the window
-    assert heading.yaw_rad() == pytest.approx(D(90.0))
-    heading.add(38.5, D(80.0))  # a little out of order: kept, the window still ends at 39 s
-    assert heading.yaw_rad() == pytest.approx(D(90.0 - 10.0 / 12.0), abs=1e-4)
-    heading.add(float("nan"), 1.0)  # ignored
-    heading.add(0.0, D(-90.0))  # a replayed log starting again: the history starts afresh
-    assert heading.yaw_rad() == pytest.approx(D(-90.0))
-
-
-def test_mean_heading_window_zero_is_the_latest_sample() -> None:
-    heading = MeanHeading(window_s=0.0)
     heading.add(1.0, 0.3)
     heading.add(2.0, -0.2)
-    assert heading.yaw_rad() == pytest.approx(-0.2)
+    heading.add(float("nan"), 1.0)  # ignored
+    assert heading.yaw_rad() == pytest.approx(-0.2)  # window 0: the pose at that time
+    assert heading.yaw_rad(1.2) == pytest.approx(0.3)
+    heading.add(-50.0, D(45.0))  # a replayed log starting again: the history starts afresh
+    assert list(heading.samples) == [(-50.0, D(45.0))]
+    turning = MeanHeading(window_s=10.0)
+    for k in range(8):
+        turning.add(float(k), k * math.pi / 4)  # a full turn within the window: no heading
+    assert turning.yaw_rad() is None

@@ -70,12 +70,13 @@ def sea_state(hs: float, tp: float, direction: float, stamp_s: float) -> Any:
     return msg
 
 
-def pose(yaw: float) -> Any:
+def pose(yaw: float, stamp_s: float | None = None) -> Any:
+    """A ship pose with yaw [rad] stamped ``stamp_s`` [s] (default: now)."""
     from hooksim_ros.common import s_to_stamp
 
     PoseStamped = messages()[3]
     msg = PoseStamped()
-    msg.header.stamp = s_to_stamp(time.time())
+    msg.header.stamp = s_to_stamp(time.time() if stamp_s is None else stamp_s)
     msg.header.frame_id = "world"
     msg.pose.orientation.z = math.sin(yaw / 2)
     msg.pose.orientation.w = math.cos(yaw / 2)
@@ -121,8 +122,8 @@ CASES = [
 
 
 def test_advisor_over_dds(table_file: str) -> None:
-    """One advisor (heartbeat 60 s, so that every advice answers something we did; the heading is the
-    latest pose's yaw):
+    """One advisor (heartbeat 60 s, so that every advice answers something we did; heading window 0: the
+    heading is the yaw of the pose at the estimate's stamp):
 
     1. the decisions for the table of cases, each from an estimate published over DDS;
     2. a late subscriber gets the latched advice at once;
@@ -139,7 +140,6 @@ def test_advisor_over_dds(table_file: str) -> None:
         poses = ros.node.create_publisher(PoseStamped, "ship/pose", stream)
         configs = ros.node.create_publisher(LiftConfig, "lift/config", latched)
         with node_child(
-            # heading_window_s 0: each case's heading is its own pose's yaw.
             ADVISOR,
             ["-p", f"table_file:={table_file}", "-p", "publish_period_s:=60.0", "-p", "heading_window_s:=0."],
         ) as child:
@@ -152,13 +152,14 @@ def test_advisor_over_dds(table_file: str) -> None:
 
             # 1. Decisions.
             for case_id, hs, tp, direction, age, yaw, status, words in CASES:
-                # The pose first (the advisor keeps the latest), then the estimate; the advice that answers
-                # it carries its Hs (NaN compares unequal, so match NaN by isnan).
+                # The pose at the estimate's stamp (the advisor takes the heading at that time), then the
+                # estimate; the advice that answers it carries its Hs (NaN compares unequal: match by isnan).
+                stamp = time.time() - age
                 for _ in range(3):
-                    poses.publish(pose(yaw))
+                    poses.publish(pose(yaw, stamp))
                     ros.spin_for(0.05)
                 received.clear()
-                estimates.publish(sea_state(hs, tp, direction, time.time() - age))
+                estimates.publish(sea_state(hs, tp, direction, stamp))
 
                 def answers(m: Any, hs: float = hs) -> bool:
                     return (math.isnan(m.measured_hs_m) and math.isnan(hs)) or m.measured_hs_m == hs

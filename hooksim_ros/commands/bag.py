@@ -224,7 +224,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=_non_negative_float,
         default=0.0,
         metavar="S",
-        help="first wait up to S seconds until every topic has a subscriber [s] (default: 0, no wait)",
+        help="first wait up to S seconds until every topic (and /clock with --clock) has a subscriber [s] "
+        "(default: 0, no wait)",
     )
     play.add_argument(
         "--ack-timeout",
