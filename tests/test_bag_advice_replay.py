@@ -1,0 +1,112 @@
+"""The sample bag as a regression test of the advisor: replay the recorded sea-state estimates, ship poses and
+lift configuration of ``bags/demo.mcap`` (with its /clock) into a fresh capability advisor over real DDS and
+get the recorded advice back, message for message.
+
+The advisor answers every estimate at once and then, as a heartbeat, once a second of wall time.  How many
+heartbeats fall between two estimates depends on the machine's speed, and so does the first answer when
+the advisor's clock lags (an estimate that looks stamped in the future until /clock arrives).  What the
+advisor settles on for an estimate does not: its heading is taken at the estimate's stamp.  So both
+sequences are reduced to the last advice on each estimate (an advice carries its estimate's Hs and Tp) and
+compared field for field, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from ros_helpers import REPO_ROOT, node_child, python_child, ros_node
+
+from hooksim_ros.demo import demo_parameters
+
+BAG = REPO_ROOT / "bags" / "demo.mcap"
+INPUTS = ("/sea_state/estimate", "/ship/pose", "/lift/config")
+PLAYER = "import sys\nfrom hooksim_ros.commands.bag import main\nsys.exit(main(sys.argv[1:]))\n"
+RATE = 800.0  # twice the demo's own speed
+
+
+def _key(advice: Any) -> tuple[float | None, float | None]:
+    """The estimate an advice answers (None for NaN: before the first estimate)."""
+    hs, tp = advice.measured_hs_m, advice.measured_tp_s
+    return (None if math.isnan(hs) else hs, None if math.isnan(tp) else tp)
+
+
+def answers_to_estimates(advice: list[Any]) -> list[Any]:
+    """The last advice on each estimate, in order (one per run of advice with the same Hs and Tp)."""
+    out: list[Any] = []
+    for message in advice:
+        if out and _key(message) == _key(out[-1]):
+            out[-1] = message
+        else:
+            out.append(message)
+    return out
+
+
+def _fields(advice: Any) -> dict[str, Any]:
+    """Everything but the header stamp (the advisor's clock at publication), NaN as None."""
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, float):
+            return None if math.isnan(value) else value
+        if not isinstance(value, str) and hasattr(value, "__len__"):
+            return [plain(v) for v in value]
+        return value
+
+    names = (
+        "status",
+        "measured_hs_m",
+        "measured_tp_s",
+        "criteria",
+        "limiting_hs_m",
+        "utilisation",
+        "governing_criterion",
+        "encounter_angle_rad",
+        "best_ship_yaw_rad",
+        "best_encounter_angle_rad",
+        "best_limiting_hs_m",
+        "reason",
+    )
+    return {name: plain(getattr(advice, name)) for name in names} | {"frame_id": advice.header.frame_id}
+
+
+def recorded_advice() -> list[Any]:
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    with BAG.open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        # File order is the order the recorder received them in: the advisor's publication order.
+        return [m for *_, m in reader.iter_decoded_messages(topics=["/advice"], log_time_order=False)]
+
+
+def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(tmp_path: Path) -> None:
+    from hooksim_msgs.msg import CapabilityAdvice
+
+    from hooksim_ros.common import LATCHED_QOS
+
+    expected = answers_to_estimates(recorded_advice())
+    assert len(expected) > 50, "the demo bag should hold many answered estimates"
+    statuses = {m.status for m in expected}
+    assert statuses == {CapabilityAdvice.UNKNOWN, CapabilityAdvice.GO, CapabilityAdvice.NO_GO}
+
+    # The demo's advisor parameters (its section of the demo's parameter file).
+    params = tmp_path / "demo.yaml"
+    params.write_text(demo_parameters(RATE, 7200.0, 2.0, 0.0), encoding="utf-8")
+    received: list[Any] = []
+    with ros_node("bag_advice_replay_test") as ros:
+        ros.node.create_subscription(CapabilityAdvice, "advice", received.append, LATCHED_QOS)
+        with node_child("hooksim_ros.advisor_node", ["--params-file", str(params)]) as advisor:
+            assert ros.spin_until(lambda: bool(received), 30), advisor.describe()
+            args = ["replay", str(BAG), "--clock", "--rate", str(RATE), "--topics", *INPUTS]
+            args += ["--wait-for-subscribers", "20", "--delay", "0.5"]
+            with python_child(PLAYER, args, name="player") as player:
+                assert ros.spin_until(lambda: player.process.poll() is not None, 120), player.describe()
+                assert player.wait(10) == 0, player.describe()
+            ros.spin_for(1.0)  # the last answers
+            assert advisor.process.poll() is None, advisor.describe()
+
+    replayed = answers_to_estimates(received)
+    assert len(replayed) == len(expected), (len(replayed), len(expected))
+    for i, (want, got) in enumerate(zip(expected, replayed, strict=True)):
+        assert _fields(got) == _fields(want), f"answer {i} differs"
