@@ -34,7 +34,6 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
-import scipy.fft
 from numba import njit
 
 from hooksim_core.description import GRAVITY_M_S2
@@ -201,26 +200,23 @@ def _check_realisations(realisations) -> np.ndarray:
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _assemble_kernel(signals, j0, length, out, elevation, with_elevation, r0, r1, rows):
-    """Lanes r0 .. r1 - 1 of ``out`` from ``signals[rows[r], :, j0 :]`` (time outermost: writes run along
-    rows)."""
-    crest = np.empty(r1)
-    for j in range(out.shape[0]):
+    """Lanes r0 .. r1 - 1 of ``out`` from ``signals[rows[r], :, j0 :]``.  Lane by lane, signal by signal:
+    the reads stream along one series at a time and the chunk being written stays in cache (reading all
+    lanes at each time instead touches a page per series and sample)."""
+    for r in range(r0, r1):
+        row = rows[r]
         for c in range(N_DIRECT):
             d = DIRECT_CHANNELS[c]
-            for r in range(r0, r1):
-                out[j, d, r] = signals[rows[r], c, j0 + j]
-        for r in range(r0, r1):  # a and b copied first, then converted by loops that vectorise
-            out[j, I_WAVE_HEIGHT, r] = signals[rows[r], S_A, j0 + j]
-            out[j, I_WAVE_CREST, r] = signals[rows[r], S_B, j0 + j]
-        for r in range(r0, r1):
-            crest[r] = crest_point(out[j, I_WAVE_HEIGHT, r], out[j, I_WAVE_CREST, r], length)
-        for r in range(r0, r1):
-            out[j, I_WAVE_HEIGHT, r] = height_point(out[j, I_WAVE_HEIGHT, r], out[j, I_WAVE_CREST, r])
-        for r in range(r0, r1):
-            out[j, I_WAVE_CREST, r] = crest[r]
+            for j in range(out.shape[0]):
+                out[j, d, r] = signals[row, c, j0 + j]
+        for j in range(out.shape[0]):
+            a = signals[row, S_A, j0 + j]
+            b = signals[row, S_B, j0 + j]
+            out[j, I_WAVE_HEIGHT, r] = height_point(a, b)
+            out[j, I_WAVE_CREST, r] = crest_point(a, b, length)
         if with_elevation:
-            for r in range(r0, r1):
-                elevation[j, r] = signals[rows[r], S_ELEVATION, j0 + j]
+            for j in range(out.shape[0]):
+                elevation[j, r] = signals[row, S_ELEVATION, j0 + j]
 
 
 def inputs_from_signals(
@@ -369,13 +365,14 @@ def fft_signals(
         else:  # repeated frequencies add up
             np.add.at(spectrum, (slice(None), n), values)
         live = np.any(coefficients != 0.0, axis=1)
-        # scipy's pocketfft: about six times numpy's for these lengths (5-smooth, ~1e5) on this machine
+        # numpy's pocketfft straight into the destination: a third faster than scipy.fft's, which returns a
+        # new array to be copied (the same numbers to the bit)
         if live.all():
-            out[r] = scipy.fft.irfft(spectrum, n=n_fft, axis=-1, overwrite_x=True)
+            np.fft.irfft(spectrum, n=n_fft, axis=-1, out=out[r])
             return
         for s in range(len(signals)):
             if live[s]:
-                out[r, s] = scipy.fft.irfft(spectrum[s], n=n_fft, overwrite_x=True)
+                np.fft.irfft(spectrum[s], n=n_fft, out=out[r, s])
             else:
                 out[r, s] = 0.0
 
