@@ -1,12 +1,18 @@
 """Benchmark of the seaway synthesis (issue 6): wall times and ratios measured in one run.
 
-The work: 100 realisations x 10,000 s of every integrator input (INPUT_CHANNELS on the dt/2 grid, in the
-layout integrate() reads, chunk by chunk) for a short-crested JONSWAP sea in beam seas on the provisional
-case-study response.  Reports the wall time of the whole synthesis, its parts (components, FFTs, chunk
-assembly), 1 thread against all (best of --repeat runs after a first run that allocates the block buffer),
-that the threaded result is bit-identical to the serial one, and the ratio against the integrator on the
-same chunks (statistics mode, as the capability search runs it).  On a shared machine the numbers move with
-the load: look at the load average.
+The work: 100 realisations x 10,000 s of every integrator input (INPUT_CHANNELS on the dt/2 grid) for a
+short-crested JONSWAP sea in beam seas on the provisional case-study response, in the two layouts the
+integrator reads:
+
+- channel series (n_realisations, N_INPUTS, n_fft), one row per realisation, which ``integrate_rows``
+  reads directly (the analyses: capability, DAF): blocks of 32 realisations into one reused buffer;
+- chunks (2 m + 1, N_INPUTS, n_block) for ``integrate`` (time series, the streaming node), cut from the same
+  FFT output by ``BatchSynthesis.iter_chunks``.
+
+Reports the wall time of each (1 thread and all; best of --repeat runs after a first run that allocates
+the buffers), that the threaded result is bit-identical to the serial one, the parts, and the ratio against
+the integrator on the same work (statistics mode, as the capability search runs it).  On a shared machine
+the numbers move with the load: look at the load average.
 
 Run: .venv/bin/python benchmarks/bench_seaway.py [--realisations 100] [--duration 10000] [--no-integrator]
 """
@@ -21,7 +27,7 @@ import time
 
 import numpy as np
 
-from hooksim_core.dynamics import DEFAULT_DT_S, BatchState, build_model, integrate
+from hooksim_core.dynamics import DEFAULT_DT_S, N_INPUTS, BatchState, build_model, integrate, integrate_rows
 from hooksim_core.io_toml import case_study_lift, case_study_vessel
 from hooksim_core.linear_response import provisional_case_study_response
 from hooksim_core.seaway import SeaState, TimeGrid
@@ -39,6 +45,20 @@ def synthesise(
         checksum += float(chunk.inputs[0].sum())  # touch the chunk as a consumer would, cheaply
         count += 1
     return time.perf_counter() - start, checksum, count, time.process_time() - cpu
+
+
+def synthesise_series(
+    synthesis: BatchSynthesis, n: int, threads: int, buffer: np.ndarray
+) -> tuple[float, float, float]:
+    """Wall time of the channel series of n realisations, block by block into ``buffer``; a checksum; the
+    process's CPU time."""
+    start, cpu = time.perf_counter(), time.process_time()
+    checksum = 0.0
+    for b0 in range(0, n, len(buffer)):
+        lanes = range(b0, min(b0 + len(buffer), n))
+        series = synthesis.channel_series(lanes, threads, out=buffer[: len(lanes)])
+        checksum += float(series[:, :, ::997].sum())  # touch the rows as a consumer would, cheaply
+    return time.perf_counter() - start, checksum, time.process_time() - cpu
 
 
 def main() -> None:
@@ -62,7 +82,10 @@ def main() -> None:
     n = args.realisations
 
     synthesise(synthesis, 2, cores, args.chunk_s)  # compile the kernels outside the timings
-    first = synthesise(synthesis, n, cores, args.chunk_s)[0]  # includes allocating the block buffer
+    buffer = np.empty((min(32, n), N_INPUTS, grid.n_fft))
+    synthesise_series(synthesis, 2, cores, buffer[:2])
+    first = synthesise_series(synthesis, n, cores, buffer)[0]  # includes the buffer's first page faults
+    first_chunks = synthesise(synthesis, n, cores, args.chunk_s)[0]
     results = {
         "realisations": n,
         "duration_s": grid.duration_s,
@@ -73,16 +96,23 @@ def main() -> None:
         "input_bytes_total": grid.n_samples * 18 * n * 8,
         "threads_available": cores,
         "block_buffer_bytes": min(32, n) * 18 * grid.n_fft * 8,
-        "first_run_wall_s": first,
+        "series_first_run_wall_s": first,
+        "chunks_first_run_wall_s": first_chunks,
     }
     checksums = {}
     for threads in sorted({1, cores}):
+        runs = [synthesise_series(synthesis, n, threads, buffer) for _ in range(args.repeat)]
+        results[f"series_wall_s_{threads}_threads"] = min(run[0] for run in runs)
+        results[f"series_cpu_s_{threads}_threads"] = min(run[2] for run in runs)
+        checksums["series", threads] = runs[0][1]
         runs = [synthesise(synthesis, n, threads, args.chunk_s) for _ in range(args.repeat)]
-        results[f"synthesis_wall_s_{threads}_threads"] = min(run[0] for run in runs)
-        results[f"synthesis_cpu_s_{threads}_threads"] = min(run[3] for run in runs)
-        checksums[threads], chunks = runs[0][1], runs[0][2]
+        results[f"chunks_wall_s_{threads}_threads"] = min(run[0] for run in runs)
+        results[f"chunks_cpu_s_{threads}_threads"] = min(run[3] for run in runs)
+        checksums["chunks", threads], chunks = runs[0][1], runs[0][2]
     results["chunks"] = chunks
-    results["threaded_equals_serial"] = len(set(checksums.values())) == 1
+    results["threaded_equals_serial"] = all(
+        checksums[layout, 1] == checksums[layout, cores] for layout in ("series", "chunks")
+    )
 
     # the parts, for one block of 32 realisations (all threads)
     lanes = range(min(32, n))
@@ -105,19 +135,23 @@ def main() -> None:
         integrate(
             model, warm.inputs, grid.dt_s, BatchState.start(np.zeros((2, 6))), record=False, accumulate=True
         )
-        states: dict[int, BatchState] = {}
+        diverged = 0
         integrate_wall = 0.0
         start_all = time.perf_counter()
-        for chunk in synthesis.iter_chunks(range(n), chunk_s=args.chunk_s, threads=cores, elevation=False):
-            state = states.setdefault(chunk.block, BatchState.start(np.zeros((len(chunk.realisations), 6))))
+        for b0 in range(0, n, len(buffer)):  # the analyses' path: channel series, integrate_rows
+            lanes = range(b0, min(b0 + len(buffer), n))
+            series = synthesis.channel_series(lanes, cores, out=buffer[: len(lanes)])
+            state = BatchState.start(np.zeros((len(lanes), 6)))
             t0 = time.perf_counter()
-            integrate(model, chunk.inputs, grid.dt_s, state, record=False, accumulate=True)
+            rows = np.arange(len(lanes))
+            integrate_rows(model, series, rows, 0, grid.n_steps, grid.dt_s, state, accumulate=True)
             integrate_wall += time.perf_counter() - t0
-        results["synthesis_plus_integration_wall_s"] = time.perf_counter() - start_all
+            diverged += len(state.divergence_messages())
+        results["series_plus_integration_wall_s"] = time.perf_counter() - start_all
         results["integrator_wall_s"] = integrate_wall
-        best = results[f"synthesis_wall_s_{cores}_threads"]
-        results["synthesis_over_integrator"] = best / integrate_wall
-        results["diverged"] = sum(len(s.divergence_messages()) for s in states.values())
+        results["series_over_integrator"] = results[f"series_wall_s_{cores}_threads"] / integrate_wall
+        results["chunks_over_integrator"] = results[f"chunks_wall_s_{cores}_threads"] / integrate_wall
+        results["diverged"] = diverged
     results["load_average_1min"] = os.getloadavg()[0]
     print(json.dumps(results, indent=2))
 

@@ -43,19 +43,14 @@ from hooksim_core.dynamics import (
     CoupledModel,
     build_model,
     integrate,
+    integrate_rows,
 )
 from hooksim_core.frequency_domain import coupled_response, linearise
 from hooksim_core.linear import static_equilibrium
 from hooksim_core.linear_response import LinearResponse
 from hooksim_core.results import static_bending_moment_upright_nm
 from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.synthesis import (
-    DEFAULT_CHUNK_S,
-    INPUT_SIGNALS,
-    BatchSynthesis,
-    fft_signals,
-    inputs_from_signals,
-)
+from hooksim_core.synthesis import DEFAULT_CHUNK_S, BatchSynthesis, fft_channel_series
 
 DEFAULT_SEED = 0
 DEFAULT_SPREADING_S = 5.0  # cos^2s((theta - mean) / 2) with s = 5: about the classic cos^2 spreading
@@ -238,7 +233,7 @@ def capability(
     spreading_s: float | None = DEFAULT_SPREADING_S,
     gamma: float = DEFAULT_GAMMA,
     warmup_s: float = DEFAULT_WARMUP_S,
-    cells_per_group: int = 12,
+    cells_per_group: int = 6,
     model: CoupledModel | None = None,
     progress: Progress | None = None,
 ) -> CapabilityResult:
@@ -263,19 +258,20 @@ def capability(
     grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
     cells = [(t, m) for t in range(n_t) for m in range(n_m)]
     simulations = 0
+    # The group's seaways at Hs = 1 m, one row per (cell, seed), in one buffer that every group reuses
+    # (fresh memory costs a page fault per 4 KiB at its first write: seconds per group on a virtual machine).
+    buffer = np.empty((min(cells_per_group, len(cells)) * n_seeds, N_INPUTS, grid.n_fft))
     for g0 in range(0, len(cells), cells_per_group):
         group = cells[g0 : g0 + cells_per_group]
-        # The group's seaways at Hs = 1 m, one row per (cell, seed), in one buffer for the chunk assembly.
-        stacked = np.empty((len(group) * n_seeds, len(INPUT_SIGNALS), grid.n_fft))
+        stacked = buffer[: len(group) * n_seeds]
         for i, (t, m) in enumerate(group):
             sea = SeaState(1.0, float(periods[t]), float(angles[m]), spreading_s, gamma)
             synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid)
-            fft_signals(
+            fft_channel_series(
                 response,
                 [synthesis.components(k) for k in range(n_seeds)],
                 vessel.length_pp_m,
                 grid,
-                INPUT_SIGNALS,
                 out=stacked[i * n_seeds : (i + 1) * n_seeds],
             )
         signals = (stacked, {cell: i for i, cell in enumerate(group)})
@@ -305,7 +301,6 @@ def capability(
             if outcome.limiting_hs_m is not None:
                 limits[c, t, m] = outcome.limiting_hs_m
             notes[c, t, m] = "" if outcome.message == "converged" else outcome.message
-        del signals, stacked
     table = CapabilityTable(
         criteria=tuple((c.name, c.limit_m_s) for c in criteria),
         peak_period_s=periods,
@@ -339,19 +334,17 @@ def capability(
 def _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> BatchState:
     """Integrate every (cell, hs) of ``wanted`` for all seeds in one batch; lanes i * n_seeds + k.
 
-    ``signals = (stacked, index)``: the synthesised signals at Hs = 1 m, one row per (cell, seed), shape
-    (n_cells * n_seeds, >= 18, n), and the position of each cell; each lane reads its cell's seed (rows may
-    repeat) scaled by its Hs (the integrator's input scale)."""
+    ``signals = (stacked, index)``: the integrator's input series at Hs = 1 m, one row per (cell, seed),
+    shape (n_cells * n_seeds, N_INPUTS, n) (:func:`fft_channel_series`), and the position of each cell;
+    each lane reads its cell's seed (rows may repeat) scaled by its Hs (the integrator's input scale)."""
     stacked, index = signals
     rows = np.array([index[(t, m)] * n_seeds + k for t, m, _ in wanted for k in range(n_seeds)])
     scale = np.array([hs for _, _, hs in wanted for _ in range(n_seeds)])
     state = _start_states(model, len(rows))
-    length = model.vessel.length_pp_m
-    chunk_steps = _chunk_and_warmup_steps(dt_s, 0.0)[0]
-    for s0 in range(0, grid.n_steps, chunk_steps):
-        s1 = min(s0 + chunk_steps, grid.n_steps)
-        chunk, _ = inputs_from_signals(stacked, length, 2 * s0, 2 * s1 + 1, False, rows=rows)
-        integrate(model, chunk, dt_s, state, record=False, accumulate=s0 >= warm_steps, input_scale=scale)
+    if warm_steps:
+        integrate_rows(model, stacked, rows, 0, warm_steps, dt_s, state, input_scale=scale)
+    n = grid.n_steps - warm_steps
+    integrate_rows(model, stacked, rows, 2 * warm_steps, n, dt_s, state, accumulate=True, input_scale=scale)
     return state
 
 
@@ -485,8 +478,8 @@ def daf_curve(
     _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
     grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
     sea = SeaState(1.0, float(peak_period_s), float(mu_rad), spreading_s, gamma)
-    series = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid).signals(range(n_seeds))
-    signals = (np.ascontiguousarray(series), {(0, 0): 0})
+    series = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid).channel_series(range(n_seeds))
+    signals = (series, {(0, 0): 0})
     hs = np.asarray(list(hs_m), dtype=float)
     wanted = [(0, 0, float(h)) for h in hs]
     state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)

@@ -370,14 +370,48 @@ def _accumulate(o, s):
         s[18, r] += 1.0
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _gather_step(series, rows, r0, n_active, j, first, pad):
+    """The samples j .. j + 2 of lanes r0 .. r0 + n_active - 1 into pad (3, N_INPUTS, BLOCK) from their rows
+    of ``series`` (n_rows, N_INPUTS, n_samples); after the first step sample j is the last step's j + 2."""
+    k0 = 0 if first else 1
+    if not first:
+        for c in range(N_INPUTS):
+            for r in range(BLOCK):
+                pad[0, c, r] = pad[2, c, r]
+    for r in range(n_active):
+        row = rows[r0 + r]
+        for c in range(N_INPUTS):
+            for k in range(k0, 3):
+                pad[k, c, r] = series[row, c, j + k]
+
+
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _integrate_block(
-    states, inputs, scale, r0, dt, p, table, out, out_every, stats, record, accumulate, status, fail
+    states,
+    inputs,
+    rows,
+    j0,
+    n_steps,
+    scale,
+    r0,
+    dt,
+    p,
+    table,
+    out,
+    out_every,
+    stats,
+    record,
+    accumulate,
+    status,
+    fail,
 ):
-    """Advance realisations r0 .. r0 + BLOCK - 1 (those that exist) through the chunk, RK4."""
+    """Advance realisations r0 .. r0 + BLOCK - 1 (those that exist) by n_steps, RK4.  Inputs: the chunk
+    ``inputs`` (2 n_steps + 1, N_INPUTS, n_real), or, when ``rows`` is not empty, lane r reads row rows[r]
+    of the series ``inputs`` (n_rows, N_INPUTS, n_samples) from sample j0 on."""
     n_real = states.shape[0]
     n_active = min(BLOCK, n_real - r0)
-    n_steps = (inputs.shape[0] - 1) // 2
+    gather = rows.shape[0] > 0
     q = _parameter_tuple(p)
     y = np.zeros((6, BLOCK))
     ys = np.empty((6, BLOCK))
@@ -399,7 +433,10 @@ def _integrate_block(
     h = 0.5 * dt
     s6 = dt / 6.0
     for n in range(n_steps):
-        if n_active == BLOCK:
+        if gather:
+            _gather_step(inputs, rows, r0, n_active, j0 + 2 * n, n == 0, pad)
+            src, j, rs = pad, 0, 0
+        elif n_active == BLOCK:
             src, j, rs = inputs, 2 * n, r0
         else:
             pad[:, :, :n_active] = inputs[2 * n : 2 * n + 3, :, r0 : r0 + n_active]
@@ -461,13 +498,28 @@ def _integrate_block(
 
 @njit(cache=True, parallel=True)
 def _integrate_batch(
-    states, inputs, scale, dt, p, table, out, out_every, stats, record, accumulate, status, fail
+    states,
+    inputs,
+    rows,
+    j0,
+    n_steps,
+    scale,
+    dt,
+    p,
+    table,
+    out,
+    out_every,
+    stats,
+    record,
+    accumulate,
+    status,
+    fail,
 ):
     n_blocks = (states.shape[0] + BLOCK - 1) // BLOCK
     for b in prange(n_blocks):
         _integrate_block(
-            states, inputs, scale, b * BLOCK, dt, p, table, out, out_every, stats, record, accumulate,
-            status, fail,
+            states, inputs, rows, j0, n_steps, scale, b * BLOCK, dt, p, table, out, out_every, stats,
+            record, accumulate, status, fail,
         )  # fmt: skip
 
 
@@ -571,6 +623,68 @@ def integrate(
         )
     if inputs.shape[2] != state.n_realisations:
         raise InputError(f"inputs have {inputs.shape[2]} realisations, the state {state.n_realisations}")
+    no_rows = np.empty(0, np.int64)
+    n_steps = (inputs.shape[0] - 1) // 2
+    return _launch(model, inputs, no_rows, 0, n_steps, dt_s, state, record, accumulate, output_every,
+                   threads, input_scale)  # fmt: skip
+
+
+def integrate_rows(
+    model: CoupledModel,
+    series: np.ndarray,
+    rows: np.ndarray,
+    start: int,
+    n_steps: int,
+    dt_s: float,
+    state: BatchState,
+    record: bool = False,
+    accumulate: bool = False,
+    output_every: int = 1,
+    threads: int | None = None,
+    input_scale: np.ndarray | None = None,
+) -> np.ndarray | None:
+    """:func:`integrate` reading each realisation's inputs from its own row of a store of input series.
+
+    The kernel gathers a step's samples itself, so that long runs need no chunks in the integrate()
+    layout (copying them is several times the cost of reading the series once); the numbers are the same
+    to the bit.
+
+    Parameters
+    ----------
+    series : np.ndarray, shape (n_rows, N_INPUTS, n_samples)
+        Input series in channel order (``INPUT_CHANNELS``) at t = j dt/2, C-contiguous
+        (:func:`hooksim_core.synthesis.fft_channel_series`).
+    rows : np.ndarray of int, shape (n_realisations,)
+        The row each realisation reads (a row may serve several, e.g. at different ``input_scale``).
+    start : int
+        Sample at the state's time; the run reads samples start .. start + 2 n_steps.
+    n_steps : int
+        Steps to take (>= 1).
+
+    The other parameters and the result are those of :func:`integrate`.
+    """
+    if series.ndim != 3 or series.shape[1] != N_INPUTS or series.dtype != np.float64:
+        raise InputError(
+            f"series must be float64 of shape (n_rows, {N_INPUTS}, n_samples), got {series.shape}"
+        )
+    if not series.flags.c_contiguous:
+        raise InputError("series must be C-contiguous")
+    rows = np.ascontiguousarray(rows, dtype=np.int64)
+    if rows.shape != (state.n_realisations,) or (len(rows) and (rows.min() < 0 or rows.max() >= len(series))):
+        raise InputError(f"rows must give one row of the {len(series)} series per realisation of the state")
+    start, n_steps = int(start), int(n_steps)
+    if n_steps < 1 or start < 0 or start + 2 * n_steps >= series.shape[2]:
+        raise InputError(
+            f"samples {start} .. {start + 2 * n_steps} are not all within the {series.shape[2]} of the series"
+        )
+    return _launch(model, series, rows, start, n_steps, dt_s, state, record, accumulate, output_every,
+                   threads, input_scale)  # fmt: skip
+
+
+def _launch(
+    model, inputs, rows, j0, n_steps, dt_s, state, record, accumulate, output_every, threads, input_scale
+):
+    """Check the common arguments, run the kernel, update ``state``'s time and failure times."""
     if not dt_s > 0.0:
         raise InputError(f"time step must be > 0 s, got {dt_s}")
     if input_scale is None:
@@ -581,7 +695,6 @@ def integrate(
             f"input_scale must be {state.n_realisations} finite factors, got {input_scale.shape}"
         )
     output_every = max(int(output_every), 1)
-    n_steps = (inputs.shape[0] - 1) // 2
     n_out = -(-n_steps // output_every) if record else 0
     out = np.empty((state.n_realisations, n_out, N_OUTPUTS))
     fail = np.full(state.n_realisations, -1, np.int64)
@@ -593,8 +706,8 @@ def integrate(
     )
     try:
         _integrate_batch(
-            state.y, inputs, input_scale, float(dt_s), model.params, model.lever_table_m, out, output_every,
-            state.stats, record, accumulate, state.status, fail,
+            state.y, inputs, rows, j0, n_steps, input_scale, float(dt_s), model.params, model.lever_table_m,
+            out, output_every, state.stats, record, accumulate, state.status, fail,
         )  # fmt: skip
     finally:
         numba.set_num_threads(previous)

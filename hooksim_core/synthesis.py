@@ -98,6 +98,19 @@ DIRECT_CHANNELS = (
     I_DDSURGE, I_DDSWAY, I_DDHEAVE, I_DDPITCH, I_DDYAW, I_ROLL_MOMENT,
 )  # fmt: skip
 INPUT_SIGNALS = tuple(range(S_ELEVATION))  # what the integrator needs: all but the elevation
+
+
+def _channel_signals() -> tuple[int, ...]:
+    order = [0] * N_INPUTS
+    for signal, channel in enumerate(DIRECT_CHANNELS):
+        order[channel] = signal
+    order[I_WAVE_HEIGHT], order[I_WAVE_CREST] = S_A, S_B
+    return tuple(order)
+
+
+# The signal behind each integrator channel, in channel order: the series that integrate_rows reads (the
+# equivalent-wave channels are synthesised as a and b and turned into H and x_c in place).
+CHANNEL_SIGNALS = _channel_signals()
 ALL_SIGNALS = tuple(range(N_SIGNALS))
 DEFAULT_CHUNK_S = 30.0  # the integrator benchmark's chunk: the inputs of a chunk stay in cache
 DEFAULT_BLOCK = 32  # realisations per FFT block: two of the kernel's 16-lane blocks, one per core
@@ -300,6 +313,7 @@ def fft_signals(
     out: np.ndarray | None = None,
     n_realisations: int | None = None,
     pool: ThreadPoolExecutor | None = None,
+    after: Callable[[np.ndarray], None] | None = None,
 ) -> np.ndarray:
     """Signals of several realisations by inverse real FFT over the whole period of ``grid``.
 
@@ -319,6 +333,9 @@ def fft_signals(
         Destination, shape (n_realisations, len(signals), n_fft), float64, C-contiguous.
     pool : ThreadPoolExecutor, optional
         Run on these threads (instead of ``threads`` new ones).
+    after : callable, optional
+        Called in the worker with each realisation's rows ``out[r]`` as soon as they are done (to finish
+        them in place while they are in cache).
 
     Returns
     -------
@@ -369,12 +386,14 @@ def fft_signals(
         # new array to be copied (the same numbers to the bit)
         if live.all():
             np.fft.irfft(spectrum, n=n_fft, axis=-1, out=out[r])
-            return
-        for s in range(len(signals)):
-            if live[s]:
-                np.fft.irfft(spectrum[s], n=n_fft, out=out[r, s])
-            else:
-                out[r, s] = 0.0
+        else:
+            for s in range(len(signals)):
+                if live[s]:
+                    np.fft.irfft(spectrum[s], n=n_fft, out=out[r, s])
+                else:
+                    out[r, s] = 0.0
+        if after is not None:
+            after(out[r])
 
     workers = min(_threads(threads) if pool is None else pool._max_workers, n_real)
     if workers == 1:
@@ -386,6 +405,38 @@ def fft_signals(
         with ThreadPoolExecutor(workers) as own:
             list(own.map(one, range(n_real)))
     return out
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _height_and_crest_rows(rows, length):
+    """In place, rows (N_INPUTS, n) in channel order: the equivalent wave's a, b -> H, x_c [m]."""
+    for j in range(rows.shape[1]):
+        a = rows[I_WAVE_HEIGHT, j]
+        b = rows[I_WAVE_CREST, j]
+        rows[I_WAVE_HEIGHT, j] = height_point(a, b)
+        rows[I_WAVE_CREST, j] = crest_point(a, b, length)
+
+
+def fft_channel_series(
+    response: LinearResponse,
+    components: Sequence[WaveComponents] | Callable[[int], WaveComponents],
+    length_m: float,
+    grid: TimeGrid,
+    x_stations_m=None,
+    threads: int | None = None,
+    out: np.ndarray | None = None,
+    n_realisations: int | None = None,
+    pool: ThreadPoolExecutor | None = None,
+) -> np.ndarray:
+    """The integrator's inputs of several realisations as series in channel order, shape
+    (n_realisations, N_INPUTS, n_fft): what :func:`~hooksim_core.dynamics.integrate_rows` reads.  The
+    arguments are those of :func:`fft_signals`; the numbers are those of :func:`inputs_from_signals` to the
+    bit."""
+    length = float(length_m)
+    return fft_signals(
+        response, components, length_m, grid, CHANNEL_SIGNALS, x_stations_m, threads, out, n_realisations,
+        pool, after=lambda rows: _height_and_crest_rows(rows, length),
+    )  # fmt: skip
 
 
 class InputChunk(NamedTuple):
@@ -477,6 +528,19 @@ class BatchSynthesis:
             n_realisations=len(r),
         )
         return series[:, :, : self.grid.n_samples]
+
+    def channel_series(
+        self, realisations, threads: int | None = None, out: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The integrator's input series of the realisations in channel order, shape
+        (n_realisations, N_INPUTS, n_fft), for :func:`~hooksim_core.dynamics.integrate_rows`
+        (:func:`fft_channel_series`; samples beyond ``grid.n_samples`` complete the period), into ``out``
+        if given (reuse one buffer: fresh memory costs a page fault per 4 KiB)."""
+        r = _check_realisations(realisations)
+        return fft_channel_series(
+            self.response, lambda lane: self.components(r[lane]), self.length_m, self.grid,
+            self.x_stations_m, threads, out, n_realisations=len(r),
+        )  # fmt: skip
 
     def elevation(self, realisations, threads: int | None = None) -> np.ndarray:
         """Wave elevation at the CG [m], shape (n_realisations, n_samples) (one FFT per realisation)."""

@@ -18,6 +18,7 @@ from hooksim_core.dynamics import (
     BatchState,
     build_model,
     integrate,
+    integrate_rows,
 )
 from hooksim_core.errors import InputError
 from hooksim_core.io_toml import case_study_lift, case_study_vessel
@@ -153,6 +154,55 @@ def test_one_chunk_drives_the_integrator(response):
     roll = out[:, 500:, 0]  # after the start-up transient
     assert 0.001 < np.std(roll) < math.radians(5.0)  # beam seas excite roll, moderately
     assert state.time_s == pytest.approx(600.0)
+
+
+def test_integrating_from_channel_series_equals_integrating_chunks_to_the_bit(response):
+    """integrate_rows on fft_channel_series (what the capability search runs) against integrate on the
+    chunks of iter_chunks: the same inputs, the same states, statistics and outputs, bit for bit; lanes
+    may share a row at different scales, partial blocks included, split into two calls at any sample."""
+    vessel = case_study_vessel()
+    model = build_model(vessel, case_study_lift())
+    sea = SeaState(2.0, 9.0, math.radians(80.0), 10.0, gamma=3.3)
+    dt = 0.2
+    grid = TimeGrid.for_duration(300.0, dt)
+    synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, 4, grid)
+    series = synthesis.channel_series(range(3))
+    assert series.shape == (3, N_INPUTS, grid.n_fft) and series.flags.c_contiguous
+    whole, _ = synthesis.inputs(range(3))
+    assert np.array_equal(series[:, :, : grid.n_samples], whole.transpose(2, 1, 0))
+
+    rows = np.array([0, 1, 2] * 6 + [1])  # 19 lanes: a full block of 16 and a partial one
+    scale = np.linspace(0.5, 2.0, len(rows))
+    chunked = BatchState.start(np.zeros((len(rows), 6)))
+    recorded = []
+    for chunk in synthesis.iter_chunks(range(3), chunk_s=60.0, block=3, elevation=False):
+        inputs = np.ascontiguousarray(chunk.inputs[:, :, rows])
+        accumulate = chunk.t0_s >= 60.0
+        recorded.append(integrate(model, inputs, dt, chunked, accumulate=accumulate, input_scale=scale))
+    direct = BatchState.start(np.zeros((len(rows), 6)))
+    first = integrate_rows(model, series, rows, 0, 300, dt, direct, record=True, input_scale=scale)
+    rest = integrate_rows(
+        model,
+        series,
+        rows,
+        600,
+        grid.n_steps - 300,
+        dt,
+        direct,
+        record=True,
+        accumulate=True,
+        input_scale=scale,
+    )
+    assert np.all(chunked.status == STATUS_OK)
+    assert np.array_equal(direct.y, chunked.y) and np.array_equal(direct.stats, chunked.stats)
+    assert np.array_equal(np.concatenate([first, rest], axis=1), np.concatenate(recorded, axis=1))
+    assert direct.time_s == pytest.approx(300.0)
+    with pytest.raises(InputError, match="samples"):
+        integrate_rows(model, series, rows, 0, grid.n_fft, dt, BatchState.start(np.zeros((len(rows), 6))))
+    with pytest.raises(InputError, match="rows must"):
+        integrate_rows(model, series, rows + 3, 0, 10, dt, BatchState.start(np.zeros((len(rows), 6))))
+    with pytest.raises(InputError, match="series must be"):
+        integrate_rows(model, series[:, :5], rows, 0, 10, dt, BatchState.start(np.zeros((len(rows), 6))))
 
 
 def test_bad_calls_are_refused(response):
