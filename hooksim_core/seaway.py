@@ -464,7 +464,7 @@ class TimeGrid:
     """The sample grid of a batch synthesis and the FFT that produces it.
 
     Samples at t = j dt/2, j = 0 .. 2 n_steps (the integrator's RK4 stage grid).  The FFT has n_fft >=
-    2 n_steps + 1 points of dt/2 (the smallest even 5-smooth length: fast in pocketfft), i.e. period
+    2 n_steps + 1 points of dt/2 (the smallest 5-smooth multiple of 256: fast in pocketfft), i.e. period
     T_rep = n_fft dt/2 and frequency step d omega = 2 pi / T_rep.
 
     Attributes
@@ -532,9 +532,10 @@ class TimeGrid:
 
 @lru_cache(maxsize=256)
 def _fft_length(n: int) -> int:
-    """The smallest even 5-smooth number >= n (fast for pocketfft; the choice fixes d omega, so it must not
-    depend on the machine)."""
-    m = n + (n % 2)
+    """The smallest 5-smooth multiple of 256 >= n.  pocketfft runs radix-4 passes on the factor 2^8: from
+    30,000 points on this is 5 to 15 % faster than the smallest 5-smooth length (measured with numpy 2.4),
+    and never more than a few % slower.  The choice fixes d omega, so it must not depend on the machine."""
+    m = -(-n // 256) * 256
     while True:
         r = m
         for p in (2, 3, 5):
@@ -542,7 +543,7 @@ def _fft_length(n: int) -> int:
                 r //= p
         if r == 1:
             return m
-        m += 2
+        m += 256
 
 
 def batch_band(sea_state: SeaState, grid: TimeGrid, tail: float = DEFAULT_TAIL) -> tuple[int, int]:

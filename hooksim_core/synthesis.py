@@ -131,40 +131,82 @@ def _uniform_step(x: np.ndarray) -> float:
     return math.nan
 
 
+@njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _component_coefficients(w, theta, amp, grid_w, grid_h, table, p_a, p_b, x, step, h, values):
+    """values (N_SIGNALS,) = the coefficients of one component (frequency w, direction theta, complex
+    amplitude amp); h (6, 1) is scratch for the response."""
+    interpolate_point(grid_w, grid_h, table, w, theta, h, 0)
+    for c in range(5):
+        position = h[c, 0] * amp
+        values[c] = position
+        values[5 + c] = complex(0.0, -w) * position
+        values[10 + c] = -(w * w) * position
+    values[15] = h[5, 0] * amp
+    # equivalent-wave coefficients: sum over stations of P e^{i k x_i cos theta}, by recurrence when the
+    # stations are equally spaced (two exponentials per component instead of one per station)
+    kx = w * w / GRAVITY_M_S2 * math.cos(theta)
+    ga = 0.0j
+    gb = 0.0j
+    if step == step:
+        e = cmath.exp(complex(0.0, kx * x[0]))
+        r = cmath.exp(complex(0.0, kx * step))
+        for i in range(x.shape[0]):
+            ga += p_a[i] * e
+            gb += p_b[i] * e
+            e *= r
+    else:
+        for i in range(x.shape[0]):
+            e = cmath.exp(complex(0.0, kx * x[i]))
+            ga += p_a[i] * e
+            gb += p_b[i] * e
+    values[S_A] = ga * amp
+    values[S_B] = gb * amp
+    values[S_ELEVATION] = amp
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def _coefficients_kernel(omega, direction, amplitude, grid_w, grid_h, table, p_a, p_b, x, step, out):
     h = np.empty((table.shape[0], 1), dtype=np.complex128)
-    n_st = x.shape[0]
+    values = np.empty(N_SIGNALS, dtype=np.complex128)
     for k in range(omega.shape[0]):
-        w = omega[k]
-        amp = amplitude[k]
-        interpolate_point(grid_w, grid_h, table, w, direction[k], h, 0)
-        for c in range(5):
-            position = h[c, 0] * amp
-            out[c, k] = position
-            out[5 + c, k] = complex(0.0, -w) * position
-            out[10 + c, k] = -(w * w) * position
-        out[15, k] = h[5, 0] * amp
-        # equivalent-wave coefficients: sum over stations of P e^{i k x_i cos theta}, by recurrence when the
-        # stations are equally spaced (two exponentials per component instead of one per station)
-        kx = w * w / GRAVITY_M_S2 * math.cos(direction[k])
-        ga = 0.0j
-        gb = 0.0j
-        if step == step:
-            e = cmath.exp(complex(0.0, kx * x[0]))
-            r = cmath.exp(complex(0.0, kx * step))
-            for i in range(n_st):
-                ga += p_a[i] * e
-                gb += p_b[i] * e
-                e *= r
-        else:
-            for i in range(n_st):
-                e = cmath.exp(complex(0.0, kx * x[i]))
-                ga += p_a[i] * e
-                gb += p_b[i] * e
-        out[S_A, k] = ga * amp
-        out[S_B, k] = gb * amp
-        out[S_ELEVATION, k] = amp
+        _component_coefficients(
+            omega[k], direction[k], amplitude[k], grid_w, grid_h, table, p_a, p_b, x, step, h, values
+        )
+        for c in range(N_SIGNALS):
+            out[c, k] = values[c]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _spectrum_kernel(
+    omega,
+    direction,
+    amplitude,
+    grid_w,
+    grid_h,
+    table,
+    p_a,
+    p_b,
+    x,
+    step,
+    bins,
+    signals,
+    scale,
+    spectrum,
+    live,
+):
+    """spectrum[i, bins[k]] += scale conj(C[signals[i], k]) for every component k (repeated bins add up);
+    live[i]: signal i has a non-zero coefficient."""
+    h = np.empty((table.shape[0], 1), dtype=np.complex128)
+    values = np.empty(N_SIGNALS, dtype=np.complex128)
+    for k in range(omega.shape[0]):
+        _component_coefficients(
+            omega[k], direction[k], amplitude[k], grid_w, grid_h, table, p_a, p_b, x, step, h, values
+        )
+        for i in range(signals.shape[0]):
+            v = values[signals[i]]
+            if v != 0.0:
+                live[i] = True
+                spectrum[i, bins[k]] += scale * v.conjugate()
 
 
 def signal_coefficients(
@@ -183,10 +225,7 @@ def signal_coefficients(
         Equivalent-wave stations along the centreline [m from the CG]; default
         :func:`~hooksim_core.equivalent_wave.centreline_stations` (21).
     """
-    x = centreline_stations(length_m) if x_stations_m is None else np.asarray(x_stations_m, dtype=np.float64)
-    if x.ndim != 1:
-        raise InputError(f"x_stations_m must be 1-D [m], got shape {x.shape}")
-    p_a, p_b, step = _fit_rows(x.tobytes(), float(length_m))
+    x, p_a, p_b, step = _stations(length_m, x_stations_m)
     out = np.empty((N_SIGNALS, len(components)), dtype=np.complex128)
     grid_w, grid_h, table = response.tables
     _coefficients_kernel(
@@ -194,6 +233,14 @@ def signal_coefficients(
         grid_w, grid_h, table, p_a, p_b, x, step, out,
     )  # fmt: skip
     return out
+
+
+def _stations(length_m: float, x_stations_m) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Equivalent-wave stations x [m] (default 21), rows a and b of their fit matrix, their spacing."""
+    x = centreline_stations(length_m) if x_stations_m is None else np.asarray(x_stations_m, dtype=np.float64)
+    if x.ndim != 1:
+        raise InputError(f"x_stations_m must be 1-D [m], got shape {x.shape}")
+    return (x, *_fit_rows(x.tobytes(), float(length_m)))
 
 
 @lru_cache(maxsize=64)
@@ -357,6 +404,9 @@ def fft_signals(
     if out.shape != (n_real, len(signals), n_fft) or out.dtype != np.float64 or not out.flags.c_contiguous:
         raise InputError(f"out must be float64, C-contiguous, shape {(n_real, len(signals), n_fft)}")
     dw = grid.d_omega_rad_s
+    chosen = np.array(signals, dtype=np.int64)
+    x, p_a, p_b, step = _stations(length_m, x_stations_m)
+    grid_w, grid_h, table = response.tables
 
     def one(r: int) -> None:
         c = make(r)
@@ -369,19 +419,14 @@ def fft_signals(
                 f"d omega = {dw:.6g} rad/s, 1 <= n < {n_fft // 2}"
             )
         n = n.astype(np.int64)
-        if signals == [S_ELEVATION]:
-            coefficients = c.complex_amplitude[None, :]
-        else:
-            coefficients = signal_coefficients(response, c, length_m, x_stations_m)[signals]
         # irfft(X)_j = (1/N) (X_0 + 2 Re sum_n X_n e^{+2 pi i n j/N}) = Re sum_n C_n e^{-i omega_n t_j}
         # with X_n = (N/2) conj(C_n); the spectrum beyond n.max() is zero-padded by irfft itself
         spectrum = np.zeros((len(signals), int(n.max()) + 1), dtype=np.complex128)
-        values = (0.5 * n_fft) * np.conj(coefficients)
-        if np.all(np.diff(n) > 0):
-            spectrum[:, n] = values
-        else:  # repeated frequencies add up
-            np.add.at(spectrum, (slice(None), n), values)
-        live = np.any(coefficients != 0.0, axis=1)
+        live = np.zeros(len(signals), dtype=np.bool_)
+        _spectrum_kernel(
+            c.omega_rad_s, c.direction_rad, c.complex_amplitude, grid_w, grid_h, table, p_a, p_b, x, step,
+            n, chosen, 0.5 * n_fft, spectrum, live,
+        )  # fmt: skip
         # numpy's pocketfft straight into the destination: a third faster than scipy.fft's, which returns a
         # new array to be copied (the same numbers to the bit)
         if live.all():
