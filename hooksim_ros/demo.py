@@ -107,7 +107,7 @@ class Timeline:
             self.status = status
             self.changes.append((t, name, reason))
             self.next_progress_s = (
-                (math.floor(t / self.every_s) + 1) * self.every_s if math.isfinite(t) else 0.0
+                (math.floor(t / self.every_s) + 1) * self.every_s if math.isfinite(t) else self.every_s
             )
             return f"  {_hhmm(t) if math.isfinite(t) else '  start'}  {name:<8} {reason}"
         if math.isfinite(t) and t >= self.next_progress_s and t > 0:
