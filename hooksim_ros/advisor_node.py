@@ -377,15 +377,26 @@ class CapabilityAdvisor(Node):
     def _publish_advice(self) -> None:
         start = time.perf_counter()
         prepared, problem = self._table()
-        advice = advise(
-            prepared,
-            self.estimate,
-            self.heading.yaw_rad(self.estimate.stamp_s) if self.estimate is not None else None,
-            now_s(self),
-            self.settings,
-            self.status,
-            table_problem=problem,
-        )
+        clock = self.get_clock()
+        if getattr(clock, "ros_time_is_active", False) and clock.now().nanoseconds == 0:
+            # use_sim_time before the first /clock: every stamp would look like the future
+            estimate = self.estimate
+            advice = Advice(
+                UNKNOWN,
+                "not GO: waiting for /clock (use_sim_time is true)",
+                hs_m=estimate.hs_m if estimate is not None else math.nan,
+                tp_s=estimate.tp_s if estimate is not None else math.nan,
+            )
+        else:
+            advice = advise(
+                prepared,
+                self.estimate,
+                self.heading.yaw_rad(self.estimate.stamp_s) if self.estimate is not None else None,
+                now_s(self),
+                self.settings,
+                self.status,
+                table_problem=problem,
+            )
         if advice.status != self.status:
             text = f"{STATUS_NAMES[self.status]} -> {advice.status_name}: {advice.reason}"
             # rclpy: one call site, one severity.

@@ -267,3 +267,43 @@ def test_advisor_computes_a_table_for_a_new_lift_in_the_background(table_file: s
             assert any(r.endswith("%") and "background" in r for r in seen)
             assert "limit 2.50 m" in received[-1].reason
             child.wait_for_line(r"capability table computed in", 5)
+
+
+def test_advisor_on_sim_time_waits_for_the_clock(table_file: str) -> None:
+    """use_sim_time without /clock yet: UNKNOWN saying so (not "stamped in the future"); with /clock the
+    estimate is judged on it."""
+    from rosgraph_msgs.msg import Clock
+
+    from hooksim_ros.common import s_to_stamp
+
+    CapabilityAdvice, _, SeaState, PoseStamped = messages()
+    latched, _, stream = qos()
+    received: list[Any] = []
+    args = ["-p", f"table_file:={table_file}", "-p", "use_sim_time:=true", "-p", "heading_window_s:=0."]
+    with ros_node("advisor_sim_time_test") as ros:
+        ros.node.create_subscription(CapabilityAdvice, "advice", received.append, latched)
+        estimates = ros.node.create_publisher(SeaState, "sea_state/estimate", stream)
+        poses = ros.node.create_publisher(PoseStamped, "ship/pose", stream)
+        clock = ros.node.create_publisher(Clock, "/clock", 10)
+        with node_child(ADVISOR, args) as child:
+            assert ros.spin_until(lambda: estimates.get_subscription_count() > 0, 20), child.describe()
+            assert ros.spin_until(lambda: clock.get_subscription_count() > 0, 10), child.describe()
+            assert ros.spin_until(lambda: poses.get_subscription_count() > 0, 10), child.describe()
+            sim_s = 1000.0
+            for _ in range(3):
+                poses.publish(pose(0.0, sim_s))
+                ros.spin_for(0.05)
+            estimates.publish(sea_state(1.0, 8.0, FROM_SOUTH, sim_s))
+            assert ros.spin_until(lambda: any(m.measured_hs_m == 1.0 for m in received), 10)
+            waiting = [m for m in received if "waiting for /clock" in m.reason]
+            assert waiting and all(m.status == CapabilityAdvice.UNKNOWN for m in waiting)
+            assert not any("future" in m.reason for m in received)
+
+            def tick() -> None:
+                message = Clock()
+                message.clock = s_to_stamp(sim_s + 1.0)
+                clock.publish(message)
+
+            ros.node.create_timer(0.05, tick)
+            assert ros.spin_until(lambda: received[-1].status == CapabilityAdvice.GO, 10), received[-1].reason
+            assert received[-1].header.stamp.sec == int(sim_s + 1.0)
