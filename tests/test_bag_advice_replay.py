@@ -4,7 +4,8 @@ get the recorded advice back, message for message.
 
 The advisor answers every estimate at once and then, as a heartbeat, once a second of wall time.  How many
 heartbeats fall between two estimates depends on the machine's speed, and so does the first answer when
-the advisor's clock lags (an estimate that looks stamped in the future until /clock arrives).  What the
+the advisor's clock lags (UNKNOWN until its first /clock: in the demo's recording, with older code, "stamped
+in the future").  What the
 advisor settles on for an estimate does not: its heading is taken at the estimate's stamp.  So both
 sequences are reduced to the last advice on each estimate (an advice carries its estimate's Hs and Tp) and
 compared field for field, bit for bit.
@@ -33,9 +34,13 @@ def _key(advice: Any) -> tuple[float | None, float | None]:
 
 
 def answers_to_estimates(advice: list[Any]) -> list[Any]:
-    """The last advice on each estimate, in order (one per run of advice with the same Hs and Tp)."""
+    """The last advice on each estimate, in order (one per run of advice with the same Hs and Tp).  The
+    advice from before the first estimate is left out: it tells how the replaying graph started (before
+    its /clock: "waiting for /clock"), not what the log holds."""
     out: list[Any] = []
     for message in advice:
+        if _key(message) == (None, None):
+            continue
         if out and _key(message) == _key(out[-1]):
             out[-1] = message
         else:
@@ -87,8 +92,8 @@ def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(t
 
     expected = answers_to_estimates(recorded_advice())
     assert len(expected) > 50, "the demo bag should hold many answered estimates"
-    statuses = {m.status for m in expected}
-    assert statuses == {CapabilityAdvice.UNKNOWN, CapabilityAdvice.GO, CapabilityAdvice.NO_GO}
+    assert [m.status for m in expected[:1]] == [CapabilityAdvice.GO]
+    assert {m.status for m in expected} == {CapabilityAdvice.GO, CapabilityAdvice.NO_GO}
 
     # The demo's advisor parameters (its section of the demo's parameter file).
     params = tmp_path / "demo.yaml"
@@ -106,6 +111,7 @@ def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(t
             ros.spin_for(1.0)  # the last answers
             assert advisor.process.poll() is None, advisor.describe()
 
+    assert received[0].status == CapabilityAdvice.UNKNOWN  # a fresh advisor: no estimate yet
     replayed = answers_to_estimates(received)
     assert len(replayed) == len(expected), (len(replayed), len(expected))
     for i, (want, got) in enumerate(zip(expected, replayed, strict=True)):
