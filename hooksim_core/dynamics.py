@@ -388,24 +388,9 @@ def _gather_step(series, rows, r0, n_active, j, first, pad):
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _integrate_block(
-    states,
-    inputs,
-    rows,
-    j0,
-    n_steps,
-    scale,
-    r0,
-    dt,
-    p,
-    table,
-    out,
-    out_every,
-    stats,
-    record,
-    accumulate,
-    status,
-    fail,
-):
+    states, inputs, rows, j0, n_steps, scale, r0, dt, p, table, out, out_every, stats, record, accumulate,
+    status, fail,
+):  # fmt: skip
     """Advance realisations r0 .. r0 + BLOCK - 1 (those that exist) by n_steps, RK4.  Inputs: the chunk
     ``inputs`` (2 n_steps + 1, N_INPUTS, n_real), or, when ``rows`` is not empty, lane r reads row rows[r]
     of the series ``inputs`` (n_rows, N_INPUTS, n_samples) from sample j0 on."""
@@ -498,23 +483,9 @@ def _integrate_block(
 
 @njit(cache=True, parallel=True)
 def _integrate_batch(
-    states,
-    inputs,
-    rows,
-    j0,
-    n_steps,
-    scale,
-    dt,
-    p,
-    table,
-    out,
-    out_every,
-    stats,
-    record,
-    accumulate,
-    status,
-    fail,
-):
+    states, inputs, rows, j0, n_steps, scale, dt, p, table, out, out_every, stats, record, accumulate,
+    status, fail,
+):  # fmt: skip
     n_blocks = (states.shape[0] + BLOCK - 1) // BLOCK
     for b in prange(n_blocks):
         _integrate_block(
