@@ -178,22 +178,9 @@ def _coefficients_kernel(omega, direction, amplitude, grid_w, grid_h, table, p_a
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _spectrum_kernel(
-    omega,
-    direction,
-    amplitude,
-    grid_w,
-    grid_h,
-    table,
-    p_a,
-    p_b,
-    x,
-    step,
-    bins,
-    signals,
-    scale,
-    spectrum,
+    omega, direction, amplitude, grid_w, grid_h, table, p_a, p_b, x, step, bins, signals, scale, spectrum,
     live,
-):
+):  # fmt: skip
     """spectrum[i, bins[k]] += scale conj(C[signals[i], k]) for every component k (repeated bins add up);
     live[i]: signal i has a non-zero coefficient."""
     h = np.empty((table.shape[0], 1), dtype=np.complex128)
