@@ -241,7 +241,7 @@ def capability(
     on the pooled load-velocity RMS of ``n_seeds`` realisations of ``duration_s`` each.
 
     Cells advance in lockstep, a group of ``cells_per_group`` (Tp, mu) cells at a time: the seaway of each
-    cell is synthesised once at Hs = 1 m and held in memory (about 19 MB per realisation of 10,000 s), and
+    cell is synthesised once at Hs = 1 m and held in memory (15 MB per realisation of 10,000 s), and
     every search step is one batched integration over all the group's pending (cell, Hs) evaluations, the
     Hs applied as the integrator's per-lane input scale.  A realisation that diverges counts as a
     violation of every criterion at that Hs.
