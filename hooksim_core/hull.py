@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hooksim_core.errors import InputError
+from hooksim_core.errors import InputError, read_text
 
 OFFSETS_FORMAT = "hooksim-offsets/1"
 CASE_STUDY_HULL_FILE = "case_study_hull.offsets"
@@ -509,24 +509,11 @@ def load_hull(path: str | os.PathLike[str] | None = None) -> Hull:
     """
     if path is None:
         source = f"hooksim_core/data/{CASE_STUDY_HULL_FILE}"
-        raw = resources.files("hooksim_core").joinpath("data", CASE_STUDY_HULL_FILE).read_bytes()
+        read = resources.files("hooksim_core").joinpath("data", CASE_STUDY_HULL_FILE).read_bytes
     else:
         source = os.fspath(path)
-        try:
-            raw = Path(source).read_bytes()
-        except FileNotFoundError:
-            raise InputError(f"{source}: file not found") from None
-        except IsADirectoryError:
-            raise InputError(f"{source}: is a directory, not an offsets file") from None
-        except OSError as exc:
-            raise InputError(f"{source}: cannot read the file: {exc.strerror or exc}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(
-            f"{source}: not a UTF-8 text file (undecodable byte at offset {exc.start})"
-        ) from None
-    return parse_offsets(text, source)
+        read = Path(source).read_bytes
+    return parse_offsets(read_text(read, source, "an offsets file"), source)
 
 
 def format_offsets(hull: Hull, *, header_comment: str = "", digits: int = 4) -> str:

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from hooksim_core.description import GRAVITY_M_S2, Lift, Vessel
-from hooksim_core.errors import InputError
+from hooksim_core.errors import InputError, read_text
 from hooksim_core.hull import Hull, load_hull, parse_offsets
 
 VESSEL_FORMAT = "hooksim-vessel/1"
@@ -286,20 +286,7 @@ def _check_unknown_keys(data: dict[str, Any], schema: dict[str, tuple[str, ...]]
 
 
 def _parse_toml(read: Callable[[], bytes], source: str) -> dict[str, Any]:
-    try:
-        raw = read()
-    except FileNotFoundError:
-        raise InputError(f"{source}: file not found") from None
-    except IsADirectoryError:
-        raise InputError(f"{source}: is a directory, not a TOML file") from None
-    except OSError as exc:
-        raise InputError(f"{source}: cannot read the file: {exc.strerror or exc}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(
-            f"{source}: not a UTF-8 text file (undecodable byte at offset {exc.start}); TOML files are UTF-8"
-        ) from None
+    text = read_text(read, source, "a TOML file", "; TOML files are UTF-8")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
