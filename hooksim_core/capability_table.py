@@ -26,10 +26,11 @@ import json
 import math
 import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
-from hooksim_core.errors import InputError
+from hooksim_core.errors import InputError, read_text
 
 FORMAT = "hooksim-capability/1"
 
@@ -141,12 +142,10 @@ def write_capability_table(table: CapabilityTable, path: str | os.PathLike[str])
 def read_capability_table(path: str | os.PathLike[str]) -> CapabilityTable:
     """Read and validate a ``hooksim-capability/1`` file; every problem is an InputError naming the file."""
     name = os.fspath(path)
+    text = read_text(Path(name).read_bytes, name, "a capability table")
     try:
-        with open(path, encoding="utf-8") as handle:
-            data = json.load(handle)
-    except FileNotFoundError:
-        raise InputError(f"{name}: file not found") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
         raise InputError(f"{name}: not a capability table (invalid JSON: {exc})") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         found = data.get("format") if isinstance(data, dict) else type(data).__name__

@@ -28,10 +28,11 @@ import math
 import os
 from collections import deque
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from hooksim_core.errors import InputError
+from hooksim_core.errors import InputError, read_text
 from hooksim_core.headings import wrap_pi
 
 DEFAULT_SPREADING_EXPONENT = 10.0
@@ -184,14 +185,7 @@ def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
 def read_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Read a scenario CSV file (module docstring)."""
     name = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except FileNotFoundError:
-        raise InputError(f"{name}: scenario file not found") from None
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{name}: not a UTF-8 text file ({exc})") from None
-    return parse_scenario(text, name)
+    return parse_scenario(read_text(Path(name).read_bytes, name, "a scenario file"), name)
 
 
 def demo_scenario() -> Scenario:

@@ -95,3 +95,9 @@ def test_malformed_files(tmp_path, content, message):
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="file not found"):
         read_capability_table(tmp_path / "nope.json")
+    with pytest.raises(InputError, match="is a directory, not a capability table"):
+        read_capability_table(tmp_path)
+    binary = tmp_path / "binary.json"
+    binary.write_bytes(b"\xff\xfe{}")
+    with pytest.raises(InputError, match="binary.json: not a UTF-8 text file"):
+        read_capability_table(binary)

@@ -63,9 +63,11 @@ def test_bad_scenarios_say_what_is_wrong(text: str, words: str) -> None:
     assert words in str(info.value) and "bad.csv" in str(info.value)
 
 
-def test_missing_file() -> None:
+def test_missing_file(tmp_path) -> None:
     with pytest.raises(InputError, match="not found"):
         read_scenario("/nonexistent/scenario.csv")
+    with pytest.raises(InputError, match="is a directory, not a scenario file"):
+        read_scenario(tmp_path)
 
 
 def test_radar_noise_bias_and_dropouts() -> None:
