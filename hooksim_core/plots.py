@@ -7,8 +7,11 @@ import os
 
 import numpy as np
 
+from hooksim_core.errors import InputError
 
-def _pyplot():
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (files only: no display needed), imported when first plotting."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -17,11 +20,22 @@ def _pyplot():
     return plt
 
 
+def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> None:
+    """Write ``fig`` to ``path`` (format from the suffix) and close it; a path that cannot be written (no
+    such folder, an unknown suffix) is an InputError naming it."""
+    try:
+        fig.savefig(path, dpi=dpi)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: cannot write the plot: {exc}") from None
+    finally:
+        pyplot().close(fig)
+
+
 def plot_time_series(
     path: str | os.PathLike[str], time_s: np.ndarray, outputs: np.ndarray, title: str
 ) -> None:
     """Roll, load swing and foundation bending moment of one realisation over time."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
     axes[0].plot(time_s, np.degrees(outputs[:, 0]), lw=0.6)
     axes[0].set_ylabel("roll phi [deg]")
@@ -36,13 +50,12 @@ def plot_time_series(
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_roll_rao(path, omega, with_load, without_load, markers: dict[str, float], title: str) -> None:
     """The paper's Fig. 5: roll RAO per unit wave slope with and without the load."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     if with_load is not None:
         ax.plot(omega, with_load, label="with load")
@@ -57,8 +70,7 @@ def plot_roll_rao(path, omega, with_load, without_load, markers: dict[str, float
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_capability(path, table, criterion_index: int, title: str) -> None:
@@ -66,7 +78,7 @@ def plot_capability(path, table, criterion_index: int, title: str) -> None:
 
     Angle 0 (waves from astern) at the bottom, 90 deg (beam waves from starboard) to the right, as if
     looking down on the ship with its bow up."""
-    plt = _pyplot()
+    plt = pyplot()
     fig = plt.figure(figsize=(7, 7))
     ax = fig.add_subplot(projection="polar")
     ax.set_theta_zero_location("S")
@@ -79,13 +91,12 @@ def plot_capability(path, table, criterion_index: int, title: str) -> None:
     ax.set_title(f"{title}\n{name} load velocity, RMS limit {limit:g} m/s; radius: limiting Hs [m]")
     ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.1))
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_daf(path, curves, title: str) -> None:
     """The paper's Fig. 8: DAF of the crane-foundation bending moment [%] vs Hs, one curve per period."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     for curve in curves:
         ax.plot(curve.hs_m, 100 * curve.daf, "o-", label=f"Tp = {curve.peak_period_s:g} s")
@@ -95,5 +106,4 @@ def plot_daf(path, curves, title: str) -> None:
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)

@@ -106,3 +106,12 @@ def test_bad_input_is_a_message(args, message):
     assert result.returncode == 2, result.stderr
     assert message in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_a_plot_that_cannot_be_written_is_a_one_line_error(tmp_path):
+    """No folder, or a suffix matplotlib does not know: exit 2 naming the path (plots.save_figure)."""
+    for path in (tmp_path / "missing" / "rao.png", tmp_path / "rao.unknownext"):
+        result = hooksim("rao", "--plot", str(path), check=False)
+        assert result.returncode == 2, result.stderr
+        assert f"hooksim: error: {path}: cannot write the plot" in result.stderr
+        assert "Traceback" not in result.stderr

@@ -209,10 +209,9 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    import matplotlib
+    from hooksim_core.plots import pyplot, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from hooksim_core.hydro_db import (
         DOF_NAMES,
@@ -259,8 +258,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     axes.flat[0].legend(title="encounter angle", fontsize=8)
     fig.suptitle(f"{db.source}: RAOs at the CG, unit wave amplitude")
     fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
-    plt.close(fig)
+    save_figure(fig, args.out, dpi=110)
     print(f"wrote {args.out}")
     return 0
 

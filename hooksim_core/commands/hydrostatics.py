@@ -10,10 +10,9 @@ from hooksim_core.errors import InputError
 
 
 def _plot(path: str, summary: dict, vessel_name: str) -> None:
-    import matplotlib
+    from hooksim_core.plots import pyplot, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     wave = summary["wave"]
     fig, ax = plt.subplots(figsize=(8.0, 5.0))
@@ -45,12 +44,7 @@ def _plot(path: str, summary: dict, vessel_name: str) -> None:
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=120)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot write the plot: {exc}") from None
-    finally:
-        plt.close(fig)
+    save_figure(fig, path)
 
 
 def cmd_hydrostatics(args: argparse.Namespace) -> int:

@@ -62,10 +62,9 @@ def _stats(elevation: np.ndarray, sample_dt_s: float, segment_s: float, hs_targe
 
 
 def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float) -> None:
-    import matplotlib
+    from hooksim_core.plots import pyplot, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     top = min(hi, 4.0 * sea.peak_frequency_rad_s)  # the tail beyond 4 omega_p is flat on a linear scale
     w = np.linspace(0.0, top, 4000)
@@ -85,8 +84,7 @@ def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float
     )
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def cmd_seaway(args: argparse.Namespace) -> int:
