@@ -100,7 +100,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> int:
-    """Parse ``argv`` and call the chosen handler; user errors become one line and exit code 2."""
+    """Parse ``argv`` and call the chosen handler; user errors (and files that cannot be read or written)
+    become one line and exit code 2."""
     warnings.showwarning = _show_warning
     args = parser.parse_args(argv)
     if args.handler is None:
@@ -117,6 +118,10 @@ def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> i
     except BrokenPipeError:  # the reader went away (hooksim ... | head): nothing left to say
         sys.stderr.close()
         return 0
+    except OSError as exc:  # a file named on the command line cannot be read or written
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"hooksim: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -115,3 +115,12 @@ def test_a_plot_that_cannot_be_written_is_a_one_line_error(tmp_path):
         assert result.returncode == 2, result.stderr
         assert f"hooksim: error: {path}: cannot write the plot" in result.stderr
         assert "Traceback" not in result.stderr
+
+
+def test_an_output_file_that_cannot_be_written_is_a_one_line_error(tmp_path):
+    path = tmp_path / "missing" / "run.csv"
+    args = ("simulate", "--hs", "1", "--tp", "9", "--heading-deg", "90", "--seeds", "1", "--duration", "60")
+    result = hooksim(*args, "--quiet", "--out", str(path), check=False)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.splitlines()[-1] == f"hooksim: error: {path}: No such file or directory"
+    assert "Traceback" not in result.stderr
