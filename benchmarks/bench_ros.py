@@ -33,13 +33,9 @@ from _ros_common import cpu_seconds, isolate_ros
 
 
 @contextlib.contextmanager
-def node_process(module: str, *params: str):
-    args = [sys.executable, "-m", module, "--ros-args"]
-    for p in params:
-        args += ["-p", p]
-    process = subprocess.Popen(
-        args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL
-    )
+def child_process(args: list[str], **popen_kwargs):
+    """A child process, stopped with SIGINT (killed after 10 s) on exit."""
+    process = subprocess.Popen(args, stdin=subprocess.DEVNULL, **popen_kwargs)
     try:
         yield process
     finally:
@@ -49,6 +45,13 @@ def node_process(module: str, *params: str):
         except subprocess.TimeoutExpired:
             process.kill()
             process.wait()
+
+
+def node_process(module: str, *params: str):
+    args = [sys.executable, "-m", module, "--ros-args"]
+    for p in params:
+        args += ["-p", p]
+    return child_process(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
 class Probe:
@@ -160,16 +163,8 @@ def passive_subscriber(enabled: bool):
     if not enabled:
         yield None
         return
-    process = subprocess.Popen([sys.executable, "-c", PASSIVE_SUBSCRIBER], stdin=subprocess.DEVNULL)
-    try:
+    with child_process([sys.executable, "-c", PASSIVE_SUBSCRIBER]) as process:
         yield process
-    finally:
-        process.send_signal(2)
-        try:
-            process.wait(10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
 
 
 def run_at(time_scale: float, seconds: float, subscribers: str) -> dict:

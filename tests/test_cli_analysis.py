@@ -1,21 +1,14 @@
 """hooksim simulate / rao / capability / daf from the command line, and their bad input."""
 
+import functools
 import json
-import subprocess
-import sys
 
 import pytest
+from cli_helpers import hooksim as run_hooksim
 
 from hooksim_core.capability_table import read_capability_table
 
-
-def hooksim(*args: str, check: bool = True) -> subprocess.CompletedProcess:
-    result = subprocess.run(
-        [sys.executable, "-m", "hooksim_core.cli", *args], capture_output=True, text=True, timeout=600
-    )
-    if check:
-        assert result.returncode == 0, result.stderr
-    return result
+hooksim = functools.partial(run_hooksim, timeout=600.0)  # the capability runs take longer
 
 
 def test_simulate_json_and_csv(tmp_path):

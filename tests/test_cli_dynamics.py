@@ -2,19 +2,9 @@
 
 import csv
 import json
-import subprocess
-import sys
 
 import pytest
-
-
-def hooksim(*args: str, check: bool = True) -> subprocess.CompletedProcess:
-    result = subprocess.run(
-        [sys.executable, "-m", "hooksim_core.cli", *args], capture_output=True, text=True, timeout=300
-    )
-    if check:
-        assert result.returncode == 0, result.stderr
-    return result
+from cli_helpers import hooksim
 
 
 def test_help_and_version():

@@ -2,24 +2,14 @@
 
 import csv
 import json
-import subprocess
-import sys
 
 import pytest
+from cli_helpers import hooksim
 
 from hooksim_core.cli import main
 from hooksim_core.dynamics import INPUT_CHANNELS
 
 BASE = ("seaway", "--hs", "2", "--tp", "9", "--heading-deg", "90", "--spreading", "10", "--gamma", "3.3")
-
-
-def hooksim(*args: str, check: bool = True) -> subprocess.CompletedProcess:
-    result = subprocess.run(
-        [sys.executable, "-m", "hooksim_core.cli", *args], capture_output=True, text=True, timeout=300
-    )
-    if check:
-        assert result.returncode == 0, result.stderr
-    return result
 
 
 def test_json_per_realisation_and_pooled(tmp_path):
