@@ -20,22 +20,6 @@ from hooksim_core.capability_table import CapabilityTable
 from hooksim_core.description import GRAVITY_M_S2, Lift, Vessel
 from hooksim_core.dynamics import (
     DEFAULT_DT_S,
-    I_DDHEAVE,
-    I_DDPITCH,
-    I_DDSURGE,
-    I_DDSWAY,
-    I_DDYAW,
-    I_DHEAVE,
-    I_DPITCH,
-    I_DSURGE,
-    I_DSWAY,
-    I_DYAW,
-    I_HEAVE,
-    I_PITCH,
-    I_ROLL_MOMENT,
-    I_SURGE,
-    I_SWAY,
-    I_YAW,
     N_INPUTS,
     N_OUTPUTS,
     STATUS_OK,
@@ -49,8 +33,15 @@ from hooksim_core.frequency_domain import coupled_response, linearise
 from hooksim_core.linear import static_equilibrium
 from hooksim_core.linear_response import LinearResponse
 from hooksim_core.results import static_bending_moment_upright_nm
-from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.synthesis import DEFAULT_CHUNK_S, BatchSynthesis, fft_channel_series
+from hooksim_core.seaway import SeaState, TimeGrid, WaveComponents
+from hooksim_core.synthesis import (
+    DEFAULT_CHUNK_S,
+    DIRECT_CHANNELS,
+    N_DIRECT,
+    BatchSynthesis,
+    fft_channel_series,
+    signal_coefficients,
+)
 
 DEFAULT_SEED = 0
 DEFAULT_SPREADING_S = 5.0  # cos^2s((theta - mean) / 2) with s = 5: about the classic cos^2 spreading
@@ -365,23 +356,19 @@ def _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> dict:
     return result
 
 
-def input_transfer(response: LinearResponse, omega_rad_s: np.ndarray, mu_rad: float) -> np.ndarray:
+def input_transfer(
+    response: LinearResponse, omega_rad_s: np.ndarray, mu_rad: float, length_m: float
+) -> np.ndarray:
     """Complex amplitude of every integrator input channel per unit wave amplitude, (N_INPUTS, n_w).
 
-    Positions from the linear response, rates times -i w, accelerations times -w^2 (e^{-i w t}); the
-    exciting roll moment as it is; the equivalent-wave channels zero (the linear RAO uses the calm-water
-    lever)."""
+    The synthesis's coefficients (:func:`signal_coefficients`) of unit components: positions from the
+    linear response, rates times -i w, accelerations times -w^2 (e^{-i w t}), the exciting roll moment;
+    the equivalent-wave channels zero (the linear RAO uses the calm-water lever).  ``length_m``: the ship
+    length [m] (the equivalent wave's, whose coefficients are not used here)."""
     w = np.asarray(omega_rad_s, dtype=float)
-    h = response.evaluate(w, np.full_like(w, mu_rad))  # (6, n_w): surge, sway, heave, pitch, yaw, n_e
+    unit = WaveComponents(w, np.full_like(w, mu_rad), np.ones_like(w), np.zeros_like(w))
     out = np.zeros((N_INPUTS, len(w)), dtype=complex)
-    positions = (I_SURGE, I_SWAY, I_HEAVE, I_PITCH, I_YAW)
-    rates = (I_DSURGE, I_DSWAY, I_DHEAVE, I_DPITCH, I_DYAW)
-    accelerations = (I_DDSURGE, I_DDSWAY, I_DDHEAVE, I_DDPITCH, I_DDYAW)
-    for c in range(5):
-        out[positions[c]] = h[c]
-        out[rates[c]] = -1j * w * h[c]
-        out[accelerations[c]] = -(w**2) * h[c]
-    out[I_ROLL_MOMENT] = h[5]
+    out[list(DIRECT_CHANNELS)] = signal_coefficients(response, unit, length_m)[:N_DIRECT]
     return out
 
 
@@ -427,7 +414,7 @@ def roll_rao(
 ) -> RollRao:
     """The linearised roll RAO per unit wave slope with and without the load (the paper's Fig. 5)."""
     w = np.linspace(0.2, 1.2, 1001) if omega_rad_s is None else np.asarray(omega_rad_s, dtype=float)
-    transfer = input_transfer(response, w, mu_rad)
+    transfer = input_transfer(response, w, mu_rad, vessel.length_pp_m)
     slope = w**2 / GRAVITY_M_S2
     curves = []
     for chosen in (lift, lift.without_load()):
