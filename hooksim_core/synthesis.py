@@ -246,24 +246,23 @@ def _check_realisations(realisations) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _assemble_kernel(signals, j0, length, out, elevation, with_elevation, r0, r1, rows):
-    """Lanes r0 .. r1 - 1 of ``out`` from ``signals[rows[r], :, j0 :]``.  Lane by lane, signal by signal:
+def _assemble_kernel(signals, j0, length, out, elevation, with_elevation, r0, r1):
+    """Lanes r0 .. r1 - 1 of ``out`` from ``signals[r, :, j0 :]``.  Lane by lane, signal by signal:
     the reads stream along one series at a time and the chunk being written stays in cache (reading all
     lanes at each time instead touches a page per series and sample)."""
     for r in range(r0, r1):
-        row = rows[r]
         for c in range(N_DIRECT):
             d = DIRECT_CHANNELS[c]
             for j in range(out.shape[0]):
-                out[j, d, r] = signals[row, c, j0 + j]
+                out[j, d, r] = signals[r, c, j0 + j]
         for j in range(out.shape[0]):
-            a = signals[row, S_A, j0 + j]
-            b = signals[row, S_B, j0 + j]
+            a = signals[r, S_A, j0 + j]
+            b = signals[r, S_B, j0 + j]
             out[j, I_WAVE_HEIGHT, r] = height_point(a, b)
             out[j, I_WAVE_CREST, r] = crest_point(a, b, length)
         if with_elevation:
             for j in range(out.shape[0]):
-                elevation[j, r] = signals[row, S_ELEVATION, j0 + j]
+                elevation[j, r] = signals[r, S_ELEVATION, j0 + j]
 
 
 def inputs_from_signals(
@@ -274,7 +273,6 @@ def inputs_from_signals(
     elevation: bool = True,
     threads: int | None = None,
     pool: ThreadPoolExecutor | None = None,
-    rows: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """The integrator's layout from synthesised signals.
 
@@ -293,8 +291,6 @@ def inputs_from_signals(
         Threads for the copy (default all cores); the numbers do not depend on it.
     pool : ThreadPoolExecutor, optional
         Run on these threads (instead of ``threads`` new ones).
-    rows : np.ndarray of int, optional
-        Lane r takes ``signals[rows[r]]`` (a row may serve several lanes); default every row once.
 
     Returns
     -------
@@ -302,10 +298,7 @@ def inputs_from_signals(
     elevation_m : np.ndarray, shape (stop - start, n_realisations), or None
     """
     stop = signals.shape[2] if stop is None else stop
-    rows = np.arange(signals.shape[0]) if rows is None else np.ascontiguousarray(rows, dtype=np.int64)
-    if rows.ndim != 1 or (len(rows) and (rows.min() < 0 or rows.max() >= signals.shape[0])):
-        raise InputError(f"rows must index the {signals.shape[0]} realisations of the signals")
-    n_real = len(rows)
+    n_real = signals.shape[0]
     if signals.dtype != np.float64 or signals.shape[1] < (N_SIGNALS if elevation else S_ELEVATION):
         raise InputError(
             f"signals must be float64 of shape (n_realisations, {N_SIGNALS}, n), got {signals.shape}"
@@ -316,13 +309,13 @@ def inputs_from_signals(
     # lanes split between threads in whole cache lines (8 doubles); nothing is shared but the source
     parts = min(_threads(threads) if pool is None else pool._max_workers, max(1, n_real // 8))
     if parts == 1:
-        _assemble_kernel(signals, start, length, out, elev, elevation, 0, n_real, rows)
+        _assemble_kernel(signals, start, length, out, elev, elevation, 0, n_real)
     else:
         edges = [8 * ((n_real * k // parts) // 8) for k in range(parts)] + [n_real]
         run = pool if pool is not None else ThreadPoolExecutor(parts)
         try:
             futures = [
-                run.submit(_assemble_kernel, signals, start, length, out, elev, elevation, a, b, rows)
+                run.submit(_assemble_kernel, signals, start, length, out, elev, elevation, a, b)
                 for a, b in zip(edges, edges[1:], strict=False)
             ]
             for f in futures:
