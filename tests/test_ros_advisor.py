@@ -307,3 +307,26 @@ def test_advisor_on_sim_time_waits_for_the_clock(table_file: str) -> None:
             ros.node.create_timer(0.05, tick)
             assert ros.spin_until(lambda: received[-1].status == CapabilityAdvice.GO, 10), received[-1].reason
             assert received[-1].header.stamp.sec == int(sim_s + 1.0)
+
+
+def test_a_table_marked_placeholder_is_used_with_a_warning_on_diagnostics(table_file: str, tmp_path) -> None:
+    import dataclasses
+
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    from hooksim_core.capability_table import read_capability_table
+
+    table = read_capability_table(table_file)
+    marked = tmp_path / "placeholder.json"
+    write_capability_table(dataclasses.replace(table, provenance={"placeholder": True}), marked)
+    statuses: list[Any] = []
+    with ros_node("advisor_placeholder_test") as ros:
+        ros.node.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: statuses.extend(m.status), qos()[2]
+        )
+        with node_child(ADVISOR, ["-p", f"table_file:={marked}"]) as child:
+            assert ros.spin_until(lambda: any("advisor" in s.name for s in statuses), 20), child.describe()
+            status = next(s for s in statuses if "advisor" in s.name)
+            assert status.level == DiagnosticStatus.WARN
+            assert "PLACEHOLDER" in status.message and "not for real lifts" in status.message
+            assert child.wait_for_line("is a hand-made PLACEHOLDER", 10)
