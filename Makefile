@@ -118,9 +118,10 @@ $(STAMPS)/interfaces: $(STAMPS)/cmake-paths tools/build_interfaces.sh $(MSG_SOUR
 	@touch $@
 
 # Step 'numba-cache': numba checks only a cached kernel's own file, not the files it inlines from
-# (hooksim_core/eom.py, trig.py, ...): drop the compiled kernels whenever any core source changes.
-$(STAMPS)/numba-cache: $(STAMPS)/venv $(wildcard hooksim_core/*.py)
-	@rm -f hooksim_core/__pycache__/*.nbi hooksim_core/__pycache__/*.nbc
+# (hooksim_core/model/eom.py, trig.py, ...): drop the compiled kernels whenever any core source changes.
+CORE_SOURCES := $(shell find hooksim_core -name '*.py' 2>/dev/null)
+$(STAMPS)/numba-cache: $(STAMPS)/venv $(CORE_SOURCES)
+	@find hooksim_core -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
 	@touch $@
 
 FORCE:

@@ -14,9 +14,9 @@ import warnings
 
 import numpy as np
 
-from hooksim_core.analysis import analysis_model, capability, default_response
-from hooksim_core.capability import Criterion
-from hooksim_core.io_toml import case_study_lift, case_study_vessel, load_vessel_hull
+from hooksim_core.analyses.capability_search import Criterion
+from hooksim_core.analyses.studies import analysis_model, capability, default_response
+from hooksim_core.io.toml import case_study_lift, case_study_vessel, load_vessel_hull
 
 PAPER_WALL_S = 15 * 60.0
 PAPER_SIMULATED_S = 365.25 * 86400.0

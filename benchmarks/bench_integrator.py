@@ -18,7 +18,8 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from hooksim_core.dynamics import (
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import (
     DEFAULT_DT_S,
     I_ROLL_MOMENT,
     N_INPUTS,
@@ -27,7 +28,6 @@ from hooksim_core.dynamics import (
     build_model,
     integrate,
 )
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
 
 THREE_HOURS_S = 10_800.0
 

@@ -3,7 +3,7 @@
 Real processes over real DDS on loopback: a publisher process sends the simulator's six stream topics
 (ship/pose, ship/twist, ship/imu, load/state, load/position, crane/moment; the real message types) round
 robin at a set total rate for a few seconds; the recorder (``hooksim record`` as a child process, started
-with ``hooksim_ros.recorder.start_recorder_process``) writes them; the bag is then read back and every
+with ``hooksim_ros.bag.recorder.start_recorder_process``) writes them; the bag is then read back and every
 message is accounted for by its header stamp (a sequence number per topic). The rate grows by ``--factor``
 from run to run until a message is missing or the publisher cannot reach the rate; the highest rate with
 every message recorded is reported, with
@@ -114,8 +114,8 @@ def wait_for(process: subprocess.Popen[str], text: str, timeout_s: float) -> lis
 
 
 def one_run(rate: float, seconds: float, workdir: Path) -> dict:
-    from hooksim_ros.bag_tools import open_bag
-    from hooksim_ros.recorder import start_recorder_process, stop_recorder_process
+    from hooksim_ros.bag.recorder import start_recorder_process, stop_recorder_process
+    from hooksim_ros.bag.tools import open_bag
 
     out = workdir / f"bench_{int(rate)}.mcap"
     out.unlink(missing_ok=True)

@@ -23,14 +23,14 @@ import warnings
 import numpy as np
 from numba import njit
 
-from hooksim_core.analysis import DEFAULT_GAMMA, DEFAULT_SPREADING_S, default_response
-from hooksim_core.capability import velocity_rms
-from hooksim_core.description import GRAVITY_M_S2
-from hooksim_core.dynamics import BatchState, build_model, integrate
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import static_equilibrium
-from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.synthesis import BatchSynthesis
+from hooksim_core.analyses.capability_search import velocity_rms
+from hooksim_core.analyses.studies import DEFAULT_GAMMA, DEFAULT_SPREADING_S, default_response
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.description import GRAVITY_M_S2
+from hooksim_core.model.dynamics import BatchState, build_model, integrate
+from hooksim_core.model.linear import static_equilibrium
+from hooksim_core.waves.seaway import SeaState, TimeGrid
+from hooksim_core.waves.synthesis import BatchSynthesis
 
 ROPE_EA_N = 1.0e9
 AXIAL_DAMPING_RATIO = 0.02

@@ -117,7 +117,7 @@ def bench_cpu_real_time(seconds: float) -> dict:
     probe = Probe("bench_cpu")
     probe.subscribe_streams()
     try:
-        with node_process("hooksim_ros.simulator_node", "time_scale:=1.0", "output_rate_hz:=20.0") as sim:
+        with node_process("hooksim_ros.nodes.simulator", "time_scale:=1.0", "output_rate_hz:=20.0") as sim:
             assert probe.spin(60, lambda: probe.counts["ship/pose"] > 40), "no ship/pose from the simulator"
             probe.spin(2.0)  # settle
             c0, t0, n0 = cpu_seconds(sim.pid), time.monotonic(), probe.counts["ship/pose"]
@@ -177,7 +177,7 @@ def run_at(time_scale: float, seconds: float, subscribers: str) -> dict:
         params = (f"time_scale:={time_scale}", "output_rate_hz:=20.0")
         with (
             passive_subscriber(subscribers == "all"),
-            node_process("hooksim_ros.simulator_node", *params) as sim,
+            node_process("hooksim_ros.nodes.simulator", *params) as sim,
         ):
             assert probe.spin(60, lambda: "real_time_factor" in simulator_values(probe)), "no diagnostics"
             probe.spin(2.0)
@@ -216,7 +216,7 @@ def bench_advisor_latency(samples: int) -> dict:
     publisher = probe.node.create_publisher(SeaState, "sea_state/estimate", STREAM_QOS)
     latencies, compute = [], []
     try:
-        with node_process("hooksim_ros.advisor_node", "publish_period_s:=60.0"):
+        with node_process("hooksim_ros.nodes.advisor", "publish_period_s:=60.0"):
             assert probe.spin(60, lambda: publisher.get_subscription_count() > 0 and received), (
                 "advisor not up"
             )

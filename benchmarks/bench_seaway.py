@@ -27,11 +27,18 @@ import time
 
 import numpy as np
 
-from hooksim_core.dynamics import DEFAULT_DT_S, N_INPUTS, BatchState, build_model, integrate, integrate_rows
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear_response import provisional_case_study_response
-from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.synthesis import INPUT_SIGNALS, BatchSynthesis, fft_signals, inputs_from_signals
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import (
+    DEFAULT_DT_S,
+    N_INPUTS,
+    BatchState,
+    build_model,
+    integrate,
+    integrate_rows,
+)
+from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.seaway import SeaState, TimeGrid
+from hooksim_core.waves.synthesis import INPUT_SIGNALS, BatchSynthesis, fft_signals, inputs_from_signals
 
 
 def synthesise(

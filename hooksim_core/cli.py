@@ -18,8 +18,8 @@ from collections.abc import Sequence
 from importlib.metadata import entry_points
 
 from hooksim_core import __version__
-from hooksim_core.description import Lift, Vessel
 from hooksim_core.errors import HooksimError
+from hooksim_core.model.description import Lift, Vessel
 
 # One module per area under hooksim_core/commands/, in the order of `hooksim --help`.
 COMMAND_MODULES = ("dynamics", "hydrostatics", "hydro", "seaway", "analysis")
@@ -62,7 +62,7 @@ def add_description_args(parser: argparse.ArgumentParser) -> None:
 
 def load_descriptions(args: argparse.Namespace) -> tuple[Vessel, Lift]:
     """The vessel and lift named by --vessel/--lift (default: the case study), checked against each other."""
-    from hooksim_core.io_toml import check_lift_fits_vessel, load_lift, load_vessel
+    from hooksim_core.io.toml import check_lift_fits_vessel, load_lift, load_vessel
 
     vessel = load_vessel(args.vessel)
     lift = load_lift(args.lift)

@@ -8,7 +8,7 @@ prints a line whenever the advice's status changes, with the simulated time and 
 the simulator reaches the end of the scenario.
 
 Recording: ``--record FILE.mcap`` starts the MCAP recorder as one more process, with the command line from
-``hooksim_ros.recorder.demo_command(path)`` (every topic, sim-time log time, stops cleanly on SIGINT).
+``hooksim_ros.bag.recorder.demo_command(path)`` (every topic, sim-time log time, stops cleanly on SIGINT).
 """
 
 from __future__ import annotations
@@ -123,7 +123,7 @@ def _recorder_command(path: str | None) -> tuple[list[str] | None, str]:
     """(the recorder's command line or None, what to say about recording)."""
     if path is None:
         return None, "recording: off (use --record FILE.mcap)"
-    from hooksim_ros.recorder import demo_command
+    from hooksim_ros.bag.recorder import demo_command
 
     return list(demo_command(path)), f"recording: MCAP log {os.path.abspath(path)}"
 

@@ -28,9 +28,9 @@ from hooksim_core.errors import InputError
 
 # node name on the command line -> (module, ROS node name)
 NODES: dict[str, tuple[str, str]] = {
-    "simulator": ("hooksim_ros.simulator_node", "simulator"),
-    "sea-state": ("hooksim_ros.sea_state_node", "sea_state_source"),
-    "advisor": ("hooksim_ros.advisor_node", "capability_advisor"),
+    "simulator": ("hooksim_ros.nodes.simulator", "simulator"),
+    "sea-state": ("hooksim_ros.nodes.sea_state", "sea_state_source"),
+    "advisor": ("hooksim_ros.nodes.advisor", "capability_advisor"),
 }
 SUITE = ("simulator", "sea-state", "advisor")
 

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from hooksim_core.capability_table import CapabilityTable
+from hooksim_core.analyses.capability_table import CapabilityTable
 
 
 def capability_table(vessel, lift, progress=None) -> CapabilityTable:

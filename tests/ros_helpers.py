@@ -433,7 +433,7 @@ def node_child(
     name: str | None = None,
     env: Mapping[str, str] | None = None,
 ) -> Iterator[PythonChild]:
-    """Run a hooksim node module (e.g. ``hooksim_ros.advisor_node``) as a child process with
+    """Run a hooksim node module (e.g. ``hooksim_ros.nodes.advisor``) as a child process with
     ``--ros-args ros_args...``; stopped (SIGINT first) on exit."""
     args = ["--ros-args", *ros_args] if ros_args else []
     with python_child(NODE_MAIN.format(module=module), args, name=name or module, env=env) as child:

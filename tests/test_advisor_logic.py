@@ -1,4 +1,4 @@
-"""The capability advisor's decisions (hooksim_core.advisor), table-driven, without ROS."""
+"""The capability advisor's decisions (hooksim_core.onboard.advisor), table-driven, without ROS."""
 
 from __future__ import annotations
 
@@ -9,7 +9,9 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from hooksim_core.advisor import (
+from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
+from hooksim_core.errors import InputError
+from hooksim_core.onboard.advisor import (
     GO,
     NO_GO,
     UNKNOWN,
@@ -20,11 +22,9 @@ from hooksim_core.advisor import (
     prepare_table,
     same_lift_config,
 )
-from hooksim_core.capability_table import CapabilityTable, read_capability_table
-from hooksim_core.errors import InputError
-from hooksim_core.headings import encounter_angle_rad
+from hooksim_core.waves.headings import encounter_angle_rad
 
-# The advisor's default table (the path hooksim_ros.advisor_node uses, without importing rclpy here).
+# The advisor's default table (the path hooksim_ros.nodes.advisor uses, without importing rclpy here).
 CASE_STUDY_TABLE = str(resources.files("hooksim_ros") / "data" / "case_study_capability.json")
 
 D = math.radians

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from scipy.signal import csd, welch
 
-from hooksim_core.analysis import capability, daf_curve, default_response, roll_rao, run_seaway
-from hooksim_core.capability import Criterion, pooled_rms, velocity_rms
-from hooksim_core.dynamics import build_model
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.seaway import SeaState
+from hooksim_core.analyses.capability_search import Criterion, pooled_rms, velocity_rms
+from hooksim_core.analyses.studies import capability, daf_curve, default_response, roll_rao, run_seaway
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import build_model
+from hooksim_core.waves.seaway import SeaState
 
 
 @pytest.fixture(scope="module")
@@ -99,8 +99,8 @@ def test_default_step_is_accurate_for_the_load_velocity_rms(case):
 
 
 def test_lever_table_cache_round_trip(tmp_path, monkeypatch):
-    from hooksim_core.cache import cache_dir, cached_lever_table
-    from hooksim_core.io_toml import load_vessel_hull
+    from hooksim_core.hydro.lever_cache import cache_dir, cached_lever_table
+    from hooksim_core.io.toml import load_vessel_hull
 
     monkeypatch.setenv("HOOKSIM_CACHE_DIR", str(tmp_path))
     assert cache_dir() == tmp_path
@@ -116,7 +116,11 @@ def test_lever_table_cache_round_trip(tmp_path, monkeypatch):
 
 
 def test_onboard_capability_table_for_the_advisor(case):
-    from hooksim_core.analysis import ONBOARD_ENCOUNTER_ANGLES_DEG, ONBOARD_PEAK_PERIODS_S, capability_table
+    from hooksim_core.analyses.studies import (
+        ONBOARD_ENCOUNTER_ANGLES_DEG,
+        ONBOARD_PEAK_PERIODS_S,
+        capability_table,
+    )
 
     vessel, lift, _ = case
     table = capability_table(vessel, lift, n_seeds=1, duration_s=200.0)

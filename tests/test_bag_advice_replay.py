@@ -101,7 +101,7 @@ def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(t
     received: list[Any] = []
     with ros_node("bag_advice_replay_test") as ros:
         ros.node.create_subscription(CapabilityAdvice, "advice", received.append, LATCHED_QOS)
-        with node_child("hooksim_ros.advisor_node", ["--params-file", str(params)]) as advisor:
+        with node_child("hooksim_ros.nodes.advisor", ["--params-file", str(params)]) as advisor:
             assert ros.spin_until(lambda: bool(received), 30), advisor.describe()
             args = ["replay", str(BAG), "--clock", "--rate", str(RATE), "--topics", *INPUTS]
             args += ["--wait-for-subscribers", "20", "--delay", "0.5"]

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.capability import Criterion, next_wave_height, pooled_rms, velocity_rms
+from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.errors import InputError
 
 

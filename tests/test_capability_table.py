@@ -6,7 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.capability_table import CapabilityTable, read_capability_table, write_capability_table
+from hooksim_core.analyses.capability_table import (
+    CapabilityTable,
+    read_capability_table,
+    write_capability_table,
+)
 from hooksim_core.errors import InputError
 
 

@@ -12,9 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hooksim_core.description import GRAVITY_M_S2, Lift, Vessel
 from hooksim_core.errors import InputError
-from hooksim_core.io_toml import (
+from hooksim_core.io.toml import (
     LIFT_KEYS,
     VESSEL_KEYS,
     case_study_lift,
@@ -23,6 +22,7 @@ from hooksim_core.io_toml import (
     load_lift,
     load_vessel,
 )
+from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
 
 REPO = Path(__file__).resolve().parent.parent
 VESSEL_TEXT = resources.files("hooksim_core").joinpath("data", "case_study_vessel.toml").read_text("utf-8")
@@ -92,8 +92,8 @@ def test_case_study_natural_frequencies() -> None:
 
 
 def test_case_study_righting_lever_is_the_hull_curve() -> None:
-    from hooksim_core.hydrostatics import gz_curve
-    from hooksim_core.io_toml import load_vessel_hull
+    from hooksim_core.hydro.hydrostatics import gz_curve
+    from hooksim_core.io.toml import load_vessel_hull
 
     v = case_study_vessel()
     heel = v.heel_table_rad

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from hooksim_core.description import GRAVITY_M_S2
-from hooksim_core.dynamics import (
+from hooksim_core.errors import DivergenceError
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.description import GRAVITY_M_S2
+from hooksim_core.model.dynamics import (
     I_DDHEAVE,
     I_DDPITCH,
     I_DDYAW,
@@ -25,9 +27,7 @@ from hooksim_core.dynamics import (
     outputs_py,
     without_damping,
 )
-from hooksim_core.errors import DivergenceError
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import static_equilibrium
+from hooksim_core.model.linear import static_equilibrium
 
 CHANNELS_PER_DOF = 5  # surge..yaw: position, rate and acceleration blocks of 5
 

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.description import GRAVITY_M_S2
-from hooksim_core.dynamics import P_HEEL_STEP, build_model
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import eigen_summary, eq22_frequencies, natural_modes
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.description import GRAVITY_M_S2
+from hooksim_core.model.dynamics import P_HEEL_STEP, build_model
+from hooksim_core.model.linear import eigen_summary, eq22_frequencies, natural_modes
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hooksim_core import eom, eom_generated
+from hooksim_core.model import eom, eom_generated
 
 
 @pytest.mark.parametrize("seed", range(5))

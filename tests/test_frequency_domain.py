@@ -5,10 +5,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hooksim_core.dynamics import I_DDSWAY, I_ROLL_MOMENT, N_INPUTS, build_model
-from hooksim_core.frequency_domain import coupled_response, linearise
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import natural_modes
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import I_DDSWAY, I_ROLL_MOMENT, N_INPUTS, build_model
+from hooksim_core.model.frequency_domain import coupled_response, linearise
+from hooksim_core.model.linear import natural_modes
 
 
 @pytest.fixture(scope="module")

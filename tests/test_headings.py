@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from hooksim_core.headings import (
+from hooksim_core.waves.headings import (
     MeanHeading,
     compass_to_enu_rad,
     encounter_angle_rad,

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.hull import format_offsets, load_hull, make_hull, parse_offsets
-from hooksim_core.io_toml import case_study_vessel, load_vessel, load_vessel_hull
+from hooksim_core.hydro.hull import format_offsets, load_hull, make_hull, parse_offsets
+from hooksim_core.io.toml import case_study_vessel, load_vessel, load_vessel_hull
 
 REPO = Path(__file__).resolve().parent.parent
 

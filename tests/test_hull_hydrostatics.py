@@ -8,16 +8,16 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.description import SEAWATER_DENSITY_KG_M3
-from hooksim_core.hull import make_hull
-from hooksim_core.hydrostatics import (
+from hooksim_core.hydro.hull import make_hull
+from hooksim_core.hydro.hydrostatics import (
     draught_for_mass,
     floating_condition,
     gz_curve,
     station_weights,
     upright_hydrostatics,
 )
-from hooksim_core.io_toml import case_study_vessel, load_vessel_hull
+from hooksim_core.io.toml import case_study_vessel, load_vessel_hull
+from hooksim_core.model.description import SEAWATER_DENSITY_KG_M3
 
 RHO = SEAWATER_DENSITY_KG_M3
 L, B, D, T, KG = 100.0, 20.0, 10.0, 4.0, 5.0  # box barge [m]

@@ -8,10 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core import dynamics
-from hooksim_core.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
-from hooksim_core.hull import make_hull
-from hooksim_core.hydrostatics import (
+from hooksim_core.hydro.hull import make_hull
+from hooksim_core.hydro.hydrostatics import (
     equivalent_wave_elevation,
     floating_condition,
     gz_curve,
@@ -19,7 +17,9 @@ from hooksim_core.hydrostatics import (
     lever_table,
     station_weights,
 )
-from hooksim_core.io_toml import case_study_lift, case_study_vessel, load_vessel_hull
+from hooksim_core.io.toml import case_study_lift, case_study_vessel, load_vessel_hull
+from hooksim_core.model import dynamics
+from hooksim_core.model.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 
 L, B, D, T, KG = 100.0, 20.0, 10.0, 5.0, 4.0  # box barge [m]
 

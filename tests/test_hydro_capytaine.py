@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import HooksimError, InputError
-from hooksim_core.hydro_db import case_study_database
-from hooksim_core.io_capytaine import (
+from hooksim_core.hydro.database import case_study_database
+from hooksim_core.io.capytaine import (
     HullSections,
     half_mesh_volume,
     mesh_hull,
@@ -34,7 +34,7 @@ def db():
 def test_netcdf_round_trip_through_capytaines_writer(db, tmp_path):
     cpt = pytest.importorskip("capytaine")
     pytest.importorskip("netCDF4")
-    from hooksim_core.io_capytaine import dataset_from_database, read_netcdf
+    from hooksim_core.io.capytaine import dataset_from_database, read_netcdf
 
     ds = dataset_from_database(db, cg_m=(-2.0, 0.0, -0.4))
     path = tmp_path / "ship.nc"
@@ -56,7 +56,7 @@ def test_netcdf_round_trip_through_capytaines_writer(db, tmp_path):
 
 def dataset(db, **changes):
     pytest.importorskip("xarray")
-    from hooksim_core.io_capytaine import dataset_from_database
+    from hooksim_core.io.capytaine import dataset_from_database
 
     ds = dataset_from_database(db)
     for name, value in changes.items():
@@ -78,7 +78,7 @@ def dataset(db, **changes):
     ],
 )
 def test_incomplete_datasets_are_refused(db, changes, message):
-    from hooksim_core.io_capytaine import database_from_dataset
+    from hooksim_core.io.capytaine import database_from_dataset
 
     with pytest.raises(InputError, match="my.nc") as err:
         database_from_dataset(dataset(db, **changes), source="my.nc")
@@ -87,7 +87,7 @@ def test_incomplete_datasets_are_refused(db, changes, message):
 
 def test_several_densities_are_refused(db):
     xr = pytest.importorskip("xarray")
-    from hooksim_core.io_capytaine import database_from_dataset
+    from hooksim_core.io.capytaine import database_from_dataset
 
     ds = dataset(db)
     two = xr.concat([ds, ds.assign_coords(rho=1000.0)], dim="rho")
@@ -96,7 +96,7 @@ def test_several_densities_are_refused(db):
 
 
 def test_a_dataset_with_0_and_360_deg_keeps_one(db):
-    from hooksim_core.io_capytaine import database_from_dataset
+    from hooksim_core.io.capytaine import database_from_dataset
 
     ds = dataset(db)
     ds = ds.assign_coords(
@@ -194,9 +194,9 @@ def test_heading_lists():
 @pytest.mark.skipif(not os.environ.get("HOOKSIM_SLOW"), reason="a BEM solve; set HOOKSIM_SLOW=1")
 def test_a_small_barge_solved_with_capytaine_is_symmetric_and_follows_long_waves(tmp_path):
     pytest.importorskip("capytaine")
-    from hooksim_core.hydro_db import HEAVE, SWAY, frequency_response, rigid_body_mass_matrix
-    from hooksim_core.io_capytaine import compute_database
-    from hooksim_core.io_toml import case_study_vessel
+    from hooksim_core.hydro.database import HEAVE, SWAY, frequency_response, rigid_body_mass_matrix
+    from hooksim_core.io.capytaine import compute_database
+    from hooksim_core.io.toml import case_study_vessel
 
     mass = 1025.0 * 30.0 * 10.0 * 3.0 * 0.7
     hull = parametric_hull(30.0, 10.0, 3.0, mass / 1025.0, bilge_radius_m=1.0)

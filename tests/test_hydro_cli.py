@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from hooksim_core.hydro_db import case_study_database, load_database
+from hooksim_core.hydro.database import case_study_database, load_database
 
 
 def hooksim(capsys, *args: str, check: bool = True) -> tuple[int, str, str]:
@@ -30,7 +30,7 @@ WITHOUT_EXTRA = """
 import json, sys
 for m in ("capytaine", "xarray", "netCDF4", "h5netcdf"):
     sys.modules[m] = None
-import hooksim_core.hydro_db, hooksim_core.io_capytaine, hooksim_core.io_wamit
+import hooksim_core.hydro.database, hooksim_core.io.capytaine, hooksim_core.io.wamit
 from hooksim_core.cli import main
 code = main(["hydro", "info", "--json"])
 print("exit", code)
@@ -134,7 +134,7 @@ def test_bad_input_gives_one_line_errors(capsys, args, message):
 def test_import_capytaine_netcdf(capsys, tmp_path):
     cpt = pytest.importorskip("capytaine")
     pytest.importorskip("netCDF4")
-    from hooksim_core.io_capytaine import dataset_from_database
+    from hooksim_core.io.capytaine import dataset_from_database
 
     db = case_study_database()
     ds = dataset_from_database(db, cg_m=(1.0, 0.0, -0.5)).drop_vars("center_of_mass")

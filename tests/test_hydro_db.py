@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.hydro_db import (
+from hooksim_core.hydro.database import (
     MIRROR_SIGN,
     ROLL,
     SWAY,

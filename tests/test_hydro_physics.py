@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.hydro_db import (
+from hooksim_core.hydro.database import (
     HEAVE,
     PITCH,
     ROLL,
@@ -26,7 +26,7 @@ from hooksim_core.hydro_db import (
     shift_reference_point,
     wavenumber,
 )
-from hooksim_core.io_toml import case_study_vessel
+from hooksim_core.io.toml import case_study_vessel
 
 HEAD, BEAM, FOLLOWING = math.pi, math.pi / 2, 0.0
 
@@ -157,8 +157,8 @@ def test_linear_transfer_has_the_channels_of_linear_response(db, vessel):
 
 
 def test_linear_response_builds_the_seaways_object(db, vessel):
-    lr_module = pytest.importorskip("hooksim_core.linear_response")
-    from hooksim_core.hydro_db import linear_response
+    lr_module = pytest.importorskip("hooksim_core.waves.linear_response")
+    from hooksim_core.hydro.database import linear_response
 
     response = linear_response(db, vessel)
     assert isinstance(response, lr_module.LinearResponse)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.hydro_db import case_study_database, shift_reference_point, wavenumber
-from hooksim_core.io_wamit import (
+from hooksim_core.hydro.database import case_study_database, shift_reference_point, wavenumber
+from hooksim_core.io.wamit import (
     motions_at_cg,
     read_wamit,
     read_wamit_1,
@@ -106,7 +106,7 @@ def test_round_trip_through_capytaines_wamit_exporter(db, tmp_path):
     pytest.importorskip("capytaine")
     from capytaine.io.wamit import export_to_wamit
 
-    from hooksim_core.io_capytaine import dataset_from_database
+    from hooksim_core.io.capytaine import dataset_from_database
 
     cg = (3.0, 0.0, -0.5)  # CG 3 m forward of Capytaine's origin, 0.5 m below the waterline
     ds = dataset_from_database(db, cg_m=cg)
@@ -129,13 +129,13 @@ def test_round_trip_through_capytaines_wamit_exporter(db, tmp_path):
 
 
 def test_the_4_file_gives_motions_at_the_cg(db, tmp_path):
-    from hooksim_core.hydro_db import frequency_response
-    from hooksim_core.io_toml import case_study_vessel
+    from hooksim_core.hydro.database import frequency_response
+    from hooksim_core.io.toml import case_study_vessel
 
     response = frequency_response(db, case_study_vessel(), db.omega_rad_s, db.heading_rad)
     origin = np.array([-4.0, 0.0, 0.31])
     # motions of the origin, phase at the origin: what WAMIT would write with XBODY = 0
-    from hooksim_core.hydro_db import rigid_body_transform
+    from hooksim_core.hydro.database import rigid_body_transform
 
     at_origin = np.einsum("ij,wmj->wmi", rigid_body_transform(origin), response.motion)
     k = wavenumber(db.omega_rad_s)

@@ -1,4 +1,4 @@
-"""The live simulation of the ROS simulator node (hooksim_core.live), without ROS."""
+"""The live simulation of the ROS simulator node (hooksim_core.onboard.live), without ROS."""
 
 from __future__ import annotations
 
@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.description import GRAVITY_M_S2
-from hooksim_core.dynamics import BatchState, build_model, integrate
 from hooksim_core.errors import InputError
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import static_equilibrium
-from hooksim_core.live import (
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.description import GRAVITY_M_S2
+from hooksim_core.model.dynamics import BatchState, build_model, integrate
+from hooksim_core.model.linear import static_equilibrium
+from hooksim_core.onboard.live import (
     LiveSea,
     LiveSimulation,
     attitude_matrix,
@@ -28,7 +28,7 @@ SEA = LiveSea(hs_m=2.0, tp_s=9.0, direction_from_rad=-math.radians(75.0))
 
 @pytest.fixture(scope="module")
 def response():
-    from hooksim_core.linear_response import provisional_case_study_response
+    from hooksim_core.waves.linear_response import provisional_case_study_response
 
     return provisional_case_study_response(VESSEL)
 
@@ -175,7 +175,7 @@ def test_ship_kinematics_matches_the_matrix_form(response) -> None:
     sample.yaw_rate_rad_s = 0.01
     kin = ship_kinematics(sample)
     u, o = sample.inputs, sample.outputs
-    from hooksim_core.dynamics import (
+    from hooksim_core.model.dynamics import (
         I_DDHEAVE,
         I_DDSURGE,
         I_DHEAVE,
@@ -185,7 +185,7 @@ def test_ship_kinematics_matches_the_matrix_form(response) -> None:
         I_SURGE,
         I_YAW,
     )
-    from hooksim_core.live import rz
+    from hooksim_core.onboard.live import rz
 
     r = attitude_matrix(o[0], u[I_PITCH], 0.7 + u[I_YAW])
     to_world = rz(0.7)

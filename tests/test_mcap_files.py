@@ -17,7 +17,7 @@ import yaml
 from ros_helpers import REPO_ROOT, child_env, ros2msg_schema
 
 from hooksim_core.cli import main as hooksim_main
-from hooksim_ros.bag_tools import BagError, BagWriter, open_bag, repair, scan
+from hooksim_ros.bag.tools import BagError, BagWriter, open_bag, repair, scan
 
 START_NS = 1_765_680_000_000_000_000  # Dec 2025, on the wall clock
 N = 21  # messages per topic, 0.1 s apart: 2.0 s
@@ -78,7 +78,7 @@ def write_test_bag(path: Path, chunk_size: int = 1 << 20) -> dict[str, list[byte
     """A bag with N messages on each of TOPICS (0.1 s apart, interleaved); returns the bytes per topic."""
     from rclpy.serialization import serialize_message
 
-    from hooksim_ros.mcap_schema import ros2msg_definition
+    from hooksim_ros.bag.schema import ros2msg_definition
 
     sent: dict[str, list[bytes]] = {t: [] for t in TOPICS}
     qos = [{"history": "keep_last", "depth": 5, "reliability": "best_effort", "durability": "volatile"}]
@@ -106,7 +106,7 @@ def test_written_bag_reads_back_with_mcap_in_rosbag2_layout(bag: tuple[Path, dic
     from mcap_ros2.decoder import DecoderFactory
     from rclpy.serialization import deserialize_message
 
-    from hooksim_ros.mcap_schema import import_message_class
+    from hooksim_ros.bag.schema import import_message_class
 
     path, sent = bag
     with open(path, "rb") as stream:

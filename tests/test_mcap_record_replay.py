@@ -229,8 +229,8 @@ def _synthetic_bag(path: Path, topics: dict[str, tuple[str, list[tuple[int, Any]
     """A bag written directly: {topic: (type, [(log time ns, message or raw bytes)])}."""
     from rclpy.serialization import serialize_message
 
-    from hooksim_ros.bag_tools import BagWriter
-    from hooksim_ros.mcap_schema import ros2msg_definition
+    from hooksim_ros.bag.schema import ros2msg_definition
+    from hooksim_ros.bag.tools import BagWriter
 
     with BagWriter(path) as writer:
         for topic, (type_name, items) in topics.items():
@@ -421,7 +421,7 @@ def test_record_in_process_with_sim_time_and_a_topic_that_appears_later(tmp_path
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import String
 
-    from hooksim_ros.recorder import record
+    from hooksim_ros.bag.recorder import record
 
     path = tmp_path / "sim.mcap"
     topic = "/mcap_sim/late_text"

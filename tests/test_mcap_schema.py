@@ -1,4 +1,4 @@
-"""hooksim_ros.mcap_schema: full ros2msg definitions from the installed .msg files, in rosbag2's layout, that
+"""hooksim_ros.bag.schema: full ros2msg definitions from the installed .msg files, in rosbag2's layout, that
 mcap_ros2's own parser accepts and decodes rclpy's bytes with; type hashes; type names."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import re
 import pytest
 from ros_helpers import ROS2MSG_DELIMITER, SHARE_DIR, ros2msg_schema
 
-from hooksim_ros import mcap_schema
+from hooksim_ros.bag import schema
 
 TYPES = [
     "hooksim_msgs/msg/SeaState",
@@ -27,7 +27,7 @@ TYPES = [
 def test_definition_matches_the_rosbag2_layout_and_parses(type_name: str) -> None:
     from mcap_ros2._dynamic import generate_dynamic
 
-    text = mcap_schema.ros2msg_definition(type_name)
+    text = schema.ros2msg_definition(type_name)
     # The same text as the tests' own, independent builder of rosbag2's layout.
     assert text == ros2msg_schema(type_name)
     own = (SHARE_DIR / type_name.split("/")[0] / "msg" / f"{type_name.split('/')[-1]}.msg").read_text()
@@ -40,7 +40,7 @@ def test_definition_matches_the_rosbag2_layout_and_parses(type_name: str) -> Non
 
 
 def test_seastate_definition_includes_header_and_time() -> None:
-    assert mcap_schema.dependencies("hooksim_msgs/SeaState") == [
+    assert schema.dependencies("hooksim_msgs/SeaState") == [
         "std_msgs/msg/Header",
         "builtin_interfaces/msg/Time",
     ]
@@ -54,7 +54,7 @@ def test_definition_decodes_rclpy_bytes_like_rclpy(type_name: str) -> None:
     from mcap_ros2._dynamic import generate_dynamic
     from rclpy.serialization import serialize_message
 
-    cls = mcap_schema.import_message_class(type_name)
+    cls = schema.import_message_class(type_name)
     msg = cls()
     fields = cls.get_fields_and_field_types()
     if "source" in fields:
@@ -64,7 +64,7 @@ def test_definition_decodes_rclpy_bytes_like_rclpy(type_name: str) -> None:
         msg.linear_acceleration.z = -9.81
     if "data" in fields:
         msg.data = "Grüße"
-    decode = generate_dynamic(type_name, mcap_schema.ros2msg_definition(type_name))[type_name]
+    decode = generate_dynamic(type_name, schema.ros2msg_definition(type_name))[type_name]
     decoded = decode(serialize_message(msg))
     for name in fields:
         value = getattr(msg, name)
@@ -81,11 +81,11 @@ def _plain(value: object) -> object:
 
 
 def test_type_hash_comes_from_the_installed_description() -> None:
-    value = mcap_schema.installed_type_hash("hooksim_msgs/msg/SeaState")
+    value = schema.installed_type_hash("hooksim_msgs/msg/SeaState")
     assert value is not None and re.fullmatch(r"RIHS01_[0-9a-f]{64}", value)
     # The published hash of std_msgs/String in Jazzy.
     assert (
-        mcap_schema.installed_type_hash("std_msgs/String")
+        schema.installed_type_hash("std_msgs/String")
         == "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
     )
 
@@ -101,7 +101,7 @@ float64[36] covariance
 builtin_interfaces/msg/Time stamp
 string name "default # not a comment"
 """
-    assert mcap_schema.field_types(text, "mypkg") == [
+    assert schema.field_types(text, "mypkg") == [
         "geometry_msgs/msg/Point",
         "mypkg/msg/Local",
         "builtin_interfaces/msg/Time",
@@ -109,12 +109,10 @@ string name "default # not a comment"
 
 
 def test_bad_and_missing_types_are_clear_errors() -> None:
-    with pytest.raises(mcap_schema.MessageTypeError, match="not a message type name"):
-        mcap_schema.normalize_type_name("no slash")
-    with pytest.raises(
-        mcap_schema.MessageTypeError, match="no .msg definition installed for nope_msgs/msg/X"
-    ):
-        mcap_schema.ros2msg_definition("nope_msgs/msg/X")
-    with pytest.raises(mcap_schema.MessageTypeError, match="not installed"):
-        mcap_schema.import_message_class("nope_msgs/msg/X")
-    assert mcap_schema.installed_type_hash("nope_msgs/msg/X") is None
+    with pytest.raises(schema.MessageTypeError, match="not a message type name"):
+        schema.normalize_type_name("no slash")
+    with pytest.raises(schema.MessageTypeError, match="no .msg definition installed for nope_msgs/msg/X"):
+        schema.ros2msg_definition("nope_msgs/msg/X")
+    with pytest.raises(schema.MessageTypeError, match="not installed"):
+        schema.import_message_class("nope_msgs/msg/X")
+    assert schema.installed_type_hash("nope_msgs/msg/X") is None

@@ -5,15 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.dynamics import N_INPUTS, BatchState, build_model, integrate
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear import static_equilibrium
-from hooksim_core.results import (
+from hooksim_core.analyses.results import (
     dynamic_amplification_factor,
     pooled_summary,
     realisation_summary,
     static_bending_moment_upright_nm,
 )
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import N_INPUTS, BatchState, build_model, integrate
+from hooksim_core.model.linear import static_equilibrium
 
 
 def test_calm_water_at_equilibrium_gives_the_static_values():

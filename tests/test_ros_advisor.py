@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from ros_helpers import node_child, ros_node, set_parameters
 
-from hooksim_core.capability_table import CapabilityTable, write_capability_table
+from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
 
-ADVISOR = "hooksim_ros.advisor_node"
+ADVISOR = "hooksim_ros.nodes.advisor"
 LIFT = {"crane_tip_ship_m": [-46.0, 1.0, 50.1], "rope_length_m": 31.0, "load_mass_kg": 85_000.0}
 # Ship heading East (yaw 0): waves from the South (-90 deg ENU) are beam seas from starboard (mu 90 deg).
 FROM_SOUTH = -math.pi / 2
@@ -314,7 +314,7 @@ def test_a_table_marked_placeholder_is_used_with_a_warning_on_diagnostics(table_
 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-    from hooksim_core.capability_table import read_capability_table
+    from hooksim_core.analyses.capability_table import read_capability_table
 
     table = read_capability_table(table_file)
     marked = tmp_path / "placeholder.json"

@@ -12,7 +12,7 @@ import pytest
 from ros_helpers import node_child, ros_node
 from test_ros_advisor import messages, qos, sea_state
 
-SEA_STATE = "hooksim_ros.sea_state_node"
+SEA_STATE = "hooksim_ros.nodes.sea_state"
 
 
 def test_sea_state_source_from_the_scenario_and_from_the_true_sea_state() -> None:

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from ros_helpers import node_child, ros_node, set_parameters
 
-SIMULATOR = "hooksim_ros.simulator_node"
+SIMULATOR = "hooksim_ros.nodes.simulator"
 
 # topic -> (type, frame_id); the streams at output_rate_hz.
 STREAMS = {

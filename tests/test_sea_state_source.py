@@ -1,4 +1,4 @@
-"""Sea-state scenarios and the wave-radar model (hooksim_core.sea_state_source), without ROS."""
+"""Sea-state scenarios and the wave-radar model (hooksim_core.onboard.sea_state_source), without ROS."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.sea_state_source import (
+from hooksim_core.onboard.sea_state_source import (
     DelayLine,
     RadarModel,
     SeaStateValue,

@@ -7,7 +7,7 @@ import pytest
 from cli_helpers import hooksim
 
 from hooksim_core.cli import main
-from hooksim_core.dynamics import INPUT_CHANNELS
+from hooksim_core.model.dynamics import INPUT_CHANNELS
 
 BASE = ("seaway", "--hs", "2", "--tp", "9", "--heading-deg", "90", "--spreading", "10", "--gamma", "3.3")
 

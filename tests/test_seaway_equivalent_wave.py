@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.equivalent_wave import (
+from hooksim_core.errors import InputError
+from hooksim_core.waves.equivalent_wave import (
     atan2,
     centreline_stations,
     coefficient_transfer,
@@ -13,10 +14,9 @@ from hooksim_core.equivalent_wave import (
     fit_matrix,
     height_and_crest,
 )
-from hooksim_core.errors import InputError
-from hooksim_core.linear_response import provisional_case_study_response
-from hooksim_core.seaway import SeaState, TimeGrid, batch_components
-from hooksim_core.synthesis import S_A, S_B, BatchSynthesis, StreamingSynthesis, signal_coefficients
+from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.seaway import SeaState, TimeGrid, batch_components
+from hooksim_core.waves.synthesis import S_A, S_B, BatchSynthesis, StreamingSynthesis, signal_coefficients
 
 L = 150.0
 

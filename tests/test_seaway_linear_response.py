@@ -6,10 +6,10 @@ import warnings
 import numpy as np
 import pytest
 
-from hooksim_core.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from hooksim_core.errors import InputError
-from hooksim_core.io_toml import case_study_vessel
-from hooksim_core.linear_response import (
+from hooksim_core.io.toml import case_study_vessel
+from hooksim_core.model.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from hooksim_core.waves.linear_response import (
     MIRROR_SIGN,
     FrequencyRangeWarning,
     LinearResponse,
@@ -17,8 +17,8 @@ from hooksim_core.linear_response import (
     provisional_case_study_response,
     provisional_transfer,
 )
-from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.synthesis import BatchSynthesis
+from hooksim_core.waves.seaway import SeaState, TimeGrid
+from hooksim_core.waves.synthesis import BatchSynthesis
 
 OMEGA = np.linspace(0.2, 2.0, 19)
 

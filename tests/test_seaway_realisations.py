@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.linear_response import provisional_case_study_response
-from hooksim_core.seaway import (
+from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.seaway import (
     SeaState,
     TimeGrid,
     batch_components,
@@ -16,7 +16,7 @@ from hooksim_core.seaway import (
     realised_spectrum,
     streaming_components,
 )
-from hooksim_core.synthesis import BatchSynthesis, StreamingSynthesis
+from hooksim_core.waves.synthesis import BatchSynthesis, StreamingSynthesis
 
 THREE_HOURS_S = 10_800.0
 LENGTH_M = 150.0

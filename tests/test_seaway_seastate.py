@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
-from hooksim_core.seaway import SeaState, TimeGrid
-from hooksim_core.spectra import SpectrumTable, jonswap_spectrum, period_from_tp
+from hooksim_core.waves.seaway import SeaState, TimeGrid
+from hooksim_core.waves.spectra import SpectrumTable, jonswap_spectrum, period_from_tp
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,4 @@
-"""Spectra, moments, period definitions and directional spreading (hooksim_core.spectra, seaway)."""
+"""Spectra, moments, period definitions and directional spreading (hooksim_core.waves.spectra, seaway)."""
 
 import math
 
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from hooksim_core import spectra
 from hooksim_core.errors import InputError
-from hooksim_core.seaway import directional_weights, sample_directions, spreading_density
-from hooksim_core.spectra import SpectrumTable
+from hooksim_core.waves import spectra
+from hooksim_core.waves.seaway import directional_weights, sample_directions, spreading_density
+from hooksim_core.waves.spectra import SpectrumTable
 
 FINE = np.linspace(1e-3, 40.0, 400_001)
 

@@ -5,7 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.dynamics import (
+from hooksim_core.errors import InputError
+from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.model.dynamics import (
     I_DDHEAVE,
     I_DHEAVE,
     I_HEAVE,
@@ -20,11 +22,9 @@ from hooksim_core.dynamics import (
     integrate,
     integrate_rows,
 )
-from hooksim_core.errors import InputError
-from hooksim_core.io_toml import case_study_lift, case_study_vessel
-from hooksim_core.linear_response import provisional_case_study_response
-from hooksim_core.seaway import SeaState, TimeGrid, WaveComponents
-from hooksim_core.synthesis import (
+from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.seaway import SeaState, TimeGrid, WaveComponents
+from hooksim_core.waves.synthesis import (
     N_SIGNALS,
     S_ELEVATION,
     SIGNALS,

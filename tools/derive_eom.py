@@ -10,7 +10,7 @@ row 3 is divided by cos(alpha) as in the paper.  x is linearised as in the paper
 of its derivatives is scaled by a bookkeeping parameter eps and only the terms of order eps^0 and eps^1 are
 kept (cos x_i = 1, sin x_i = x_i, x_i x_j = 0).
 
-This script writes ``hooksim_core/eom_generated.py`` (numba-compatible scalar functions):
+This script writes ``hooksim_core/model/eom_generated.py`` (numba-compatible scalar functions):
 
 * ``coupled_terms(...)``: the 3x3 mass matrix M and f = q_kin - k of the kinematic coupling (ship inertia
   products, load inertia and gravity).  The roll moments of Eq. 13 that are not kinematic (n_e,sy, n_d,
@@ -31,7 +31,7 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-TARGET = Path(__file__).resolve().parent.parent / "hooksim_core" / "eom_generated.py"
+TARGET = Path(__file__).resolve().parent.parent / "hooksim_core" / "model" / "eom_generated.py"
 
 t, eps = sp.symbols("t epsilon")
 x_st, y_st, z_st, rope, m, g = sp.symbols("x_st y_st z_st l m g", real=True)
@@ -154,12 +154,12 @@ ship roll inertia I_xx and products I_xy, I_xz [kg m^2]; gravity g [m/s^2].
 
 from numba import njit
 
-from hooksim_core.trig import cos_small, sin_small
+from hooksim_core.model.trig import cos_small, sin_small
 '''
 
 
 class _KernelPrinter(PythonCodePrinter):
-    """sin and cos as the kernel's polynomials (``hooksim_core.trig``), which vectorise in SIMD lanes."""
+    """sin and cos as the kernel's polynomials (``model.trig``), which vectorise in SIMD lanes."""
 
     def _print_sin(self, expr):
         return f"sin_small({self._print(expr.args[0])})"

@@ -5,7 +5,7 @@ Both are written into ``hooksim_core/data/case_study_vessel.toml`` between marke
 * ``kg_m``: the paper gives GM = 2.71 m but no KG.  The hull (``case_study_hull.offsets``, made by
   ``tools/make_case_study_hull.py``) floats upright on even keel at the draught where it displaces the
   vessel's 24,000 t; KG = KM - GM there, rounded to 1 mm.
-* ``[righting_lever]``: GZ about the CG at that KG, computed by ``hooksim_core.hydrostatics.gz_curve``
+* ``[righting_lever]``: GZ about the CG at that KG, computed by ``hooksim_core.hydro.hydrostatics.gz_curve``
   (displacement balanced at every heel, free trim, seawater 1025 kg/m^3, the deck closing each section so
   that the curve goes on past deck-edge immersion), heel 0 to 60 deg every 2.5 deg, rounded to 0.1 mm
   (1 mm would change the initial slope, i.e. GM, by 0.4 %).
@@ -27,9 +27,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from hooksim_core.hull import CASE_STUDY_HULL_FILE, load_hull  # noqa: E402
-from hooksim_core.hydrostatics import floating_condition, gz_curve  # noqa: E402
-from hooksim_core.io_toml import case_study_vessel  # noqa: E402
+from hooksim_core.hydro.hull import CASE_STUDY_HULL_FILE, load_hull  # noqa: E402
+from hooksim_core.hydro.hydrostatics import floating_condition, gz_curve  # noqa: E402
+from hooksim_core.io.toml import case_study_vessel  # noqa: E402
 
 GM_M = 2.71
 HEEL_STEP_DEG = 2.5

@@ -40,15 +40,15 @@ def _headings(text: str) -> list[float]:
 
 
 def _response(vessel):
-    from hooksim_core.analysis import default_response
+    from hooksim_core.analyses.studies import default_response
 
     return default_response(vessel)
 
 
 def _model(args: argparse.Namespace, vessel, lift):
     """The analysis model: the equivalent-wave lever table when the vessel has a hull and --lever waves."""
-    from hooksim_core.analysis import analysis_model
-    from hooksim_core.io_toml import load_vessel_hull
+    from hooksim_core.analyses.studies import analysis_model
+    from hooksim_core.io.toml import load_vessel_hull
 
     hull = None
     if args.lever == "waves":
@@ -67,16 +67,16 @@ def _progress(label: str, quiet: bool):
 
 
 def _sea_state(hs: float, tp: float, heading_deg: float, args):
-    from hooksim_core.seaway import SeaState
+    from hooksim_core.waves.seaway import SeaState
 
     spreading = None if args.spreading <= 0 else args.spreading
     return SeaState(hs, tp, math.radians(heading_deg), spreading, args.gamma)
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from hooksim_core.analysis import run_seaway
-    from hooksim_core.dynamics import OUTPUT_CHANNELS
-    from hooksim_core.results import pooled_summary, realisation_summary
+    from hooksim_core.analyses.results import pooled_summary, realisation_summary
+    from hooksim_core.analyses.studies import run_seaway
+    from hooksim_core.model.dynamics import OUTPUT_CHANNELS
 
     vessel, lift = load_descriptions(args)
     sea = _sea_state(args.hs, args.tp, args.heading_deg, args)
@@ -122,7 +122,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                 channels=np.array(OUTPUT_CHANNELS),
             )
     if args.plot:
-        from hooksim_core.plots import plot_time_series
+        from hooksim_core.analyses.plots import plot_time_series
 
         title = f"Hs {args.hs:g} m, Tp {args.tp:g} s, encounter angle {args.heading_deg:g} deg (seed 0)"
         plot_time_series(args.plot, run.time_s, run.outputs[0], title)
@@ -146,9 +146,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_rao(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from hooksim_core.analysis import roll_rao
-    from hooksim_core.dynamics import build_model
-    from hooksim_core.linear import natural_modes
+    from hooksim_core.analyses.studies import roll_rao
+    from hooksim_core.model.dynamics import build_model
+    from hooksim_core.model.linear import natural_modes
 
     vessel, lift = load_descriptions(args)
     if args.tugger_damping is not None:
@@ -167,7 +167,7 @@ def cmd_rao(args: argparse.Namespace) -> int:
         result["rao_with_load"] = rao.with_load.tolist()
         result["peaks_with_load_rad_s"] = rao.peaks_with_load_rad_s
     if args.plot:
-        from hooksim_core.plots import plot_roll_rao
+        from hooksim_core.analyses.plots import plot_roll_rao
 
         modes = natural_modes(build_model(vessel, lift)).frequencies_rad_s
         markers = {
@@ -200,9 +200,9 @@ def cmd_rao(args: argparse.Namespace) -> int:
 
 
 def cmd_capability(args: argparse.Namespace) -> int:
-    from hooksim_core.analysis import capability
-    from hooksim_core.capability import Criterion
-    from hooksim_core.capability_table import write_capability_table
+    from hooksim_core.analyses.capability_search import Criterion
+    from hooksim_core.analyses.capability_table import write_capability_table
+    from hooksim_core.analyses.studies import capability
 
     vessel, lift = load_descriptions(args)
     criteria = [Criterion.parse(c) for c in (args.criterion or ["relative:0.2", "absolute:0.2"])]
@@ -231,7 +231,7 @@ def cmd_capability(args: argparse.Namespace) -> int:
     if args.out:
         write_capability_table(table, args.out)
     if args.plot:
-        from hooksim_core.plots import plot_capability
+        from hooksim_core.analyses.plots import plot_capability
 
         for c, (name, _) in enumerate(table.criteria):
             path = args.plot if len(table.criteria) == 1 else args.plot.replace(".png", f"_{name}.png")
@@ -267,7 +267,7 @@ def cmd_capability(args: argparse.Namespace) -> int:
 
 
 def cmd_daf(args: argparse.Namespace) -> int:
-    from hooksim_core.analysis import daf_curve
+    from hooksim_core.analyses.studies import daf_curve
 
     vessel, lift = load_descriptions(args)
     bar = _progress("daf", args.quiet)
@@ -294,7 +294,7 @@ def cmd_daf(args: argparse.Namespace) -> int:
         bar((i + 1) / len(args.tp))
     bar.close()
     if args.plot:
-        from hooksim_core.plots import plot_daf
+        from hooksim_core.analyses.plots import plot_daf
 
         plot_daf(args.plot, curves, f"DAF of the crane-foundation bending moment, {args.heading_deg:g} deg")
     result = {
@@ -316,8 +316,8 @@ def cmd_daf(args: argparse.Namespace) -> int:
 
 
 def _add_seaway_args(parser: argparse.ArgumentParser, seeds: int, duration: float) -> None:
-    from hooksim_core.analysis import DEFAULT_GAMMA, DEFAULT_SEED, DEFAULT_SPREADING_S
-    from hooksim_core.dynamics import DEFAULT_DT_S
+    from hooksim_core.analyses.studies import DEFAULT_GAMMA, DEFAULT_SEED, DEFAULT_SPREADING_S
+    from hooksim_core.model.dynamics import DEFAULT_DT_S
 
     parser.add_argument(
         "--seeds", type=int, default=seeds, help=f"realisations per sea state (default {seeds})"

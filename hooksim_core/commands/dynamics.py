@@ -10,7 +10,7 @@ from hooksim_core.cli import add_description_args, finite_float, load_descriptio
 
 
 def cmd_eigen(args: argparse.Namespace) -> int:
-    from hooksim_core.linear import eigen_summary
+    from hooksim_core.model.linear import eigen_summary
 
     vessel, lift = load_descriptions(args)
     summary = eigen_summary(vessel, lift)
@@ -28,8 +28,8 @@ def cmd_eigen(args: argparse.Namespace) -> int:
 
 
 def cmd_decay(args: argparse.Namespace) -> int:
-    from hooksim_core.decay import free_decay
-    from hooksim_core.dynamics import OUTPUT_CHANNELS, build_model
+    from hooksim_core.analyses.decay import free_decay
+    from hooksim_core.model.dynamics import OUTPUT_CHANNELS, build_model
 
     vessel, lift = load_descriptions(args)
     if args.no_load:

@@ -22,7 +22,7 @@ PLOT_HEADINGS = "0,45,90,135,180"
 
 
 def _vessel(args: argparse.Namespace):  # noqa: ANN202 - Vessel
-    from hooksim_core.io_toml import load_vessel
+    from hooksim_core.io.toml import load_vessel
 
     return load_vessel(args.vessel)
 
@@ -32,7 +32,7 @@ def _vessel_toml(args: argparse.Namespace) -> tuple[dict, str]:
     import tomllib
     from importlib import resources
 
-    from hooksim_core.io_toml import CASE_STUDY_VESSEL_FILE
+    from hooksim_core.io.toml import CASE_STUDY_VESSEL_FILE
 
     if args.vessel is None:
         text = resources.files("hooksim_core").joinpath("data", CASE_STUDY_VESSEL_FILE).read_text()
@@ -56,7 +56,7 @@ def _dry_radii(args: argparse.Namespace) -> tuple[float, float, float]:
 
 
 def _mass_matrix(args: argparse.Namespace, vessel) -> np.ndarray:  # noqa: ANN001 - Vessel
-    from hooksim_core.hydro_db import rigid_body_mass_matrix
+    from hooksim_core.hydro.database import rigid_body_mass_matrix
 
     return rigid_body_mass_matrix(
         vessel.mass_kg, _dry_radii(args), vessel.product_inertia_xy_kgm2, vessel.product_inertia_xz_kgm2
@@ -65,7 +65,7 @@ def _mass_matrix(args: argparse.Namespace, vessel) -> np.ndarray:  # noqa: ANN00
 
 def _hull_sections(args: argparse.Namespace, vessel):  # noqa: ANN001, ANN202 - Vessel -> HullSections
     """--hull vessel (the vessel file's [hull] offsets, else the parametric hull), parametric, or a file."""
-    from hooksim_core.io_capytaine import hull_sections_from_hull, parametric_hull
+    from hooksim_core.io.capytaine import hull_sections_from_hull, parametric_hull
 
     def parametric():  # noqa: ANN202
         return parametric_hull(
@@ -81,10 +81,10 @@ def _hull_sections(args: argparse.Namespace, vessel):  # noqa: ANN001, ANN202 - 
     if args.hull == "vessel":
         if "hull" not in _vessel_toml(args)[0]:
             return parametric()
-        from hooksim_core.io_toml import load_vessel_hull
+        from hooksim_core.io.toml import load_vessel_hull
 
         return hull_sections_from_hull(load_vessel_hull(args.vessel))
-    from hooksim_core.hull import load_hull
+    from hooksim_core.hydro.hull import load_hull
 
     return hull_sections_from_hull(load_hull(args.hull))
 
@@ -105,8 +105,8 @@ def _compute_command(args: argparse.Namespace) -> str:
 
 
 def cmd_compute(args: argparse.Namespace) -> int:
-    from hooksim_core.hydro_db import save_database
-    from hooksim_core.io_capytaine import compute_database, parse_headings_deg, require
+    from hooksim_core.hydro.database import save_database
+    from hooksim_core.io.capytaine import compute_database, parse_headings_deg, require
 
     require("capytaine")
     if args.quiet:
@@ -167,13 +167,13 @@ def cmd_compute(args: argparse.Namespace) -> int:
 
 
 def _load_db(args: argparse.Namespace):  # noqa: ANN202 - HydroDatabase
-    from hooksim_core.hydro_db import load_database
+    from hooksim_core.hydro.database import load_database
 
     return load_database(args.db)
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from hooksim_core.hydro_db import summary
+    from hooksim_core.hydro.database import summary
 
     db = _load_db(args)
     info = summary(db, _vessel(args), roll_amplitude_rad=math.radians(args.roll_amplitude_deg))
@@ -209,18 +209,18 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    from hooksim_core.plots import pyplot, save_figure
+    from hooksim_core.analyses.plots import pyplot, save_figure
 
     plt = pyplot()
 
-    from hooksim_core.hydro_db import (
+    from hooksim_core.hydro.database import (
         DOF_NAMES,
         ROLL,
         frequency_response,
         interpolate_radiation,
         refined_omega,
     )
-    from hooksim_core.io_capytaine import parse_headings_deg
+    from hooksim_core.io.capytaine import parse_headings_deg
 
     db = _load_db(args)
     vessel = _vessel(args)
@@ -264,12 +264,12 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_import(args: argparse.Namespace) -> int:
-    from hooksim_core.hydro_db import save_database
+    from hooksim_core.hydro.database import save_database
 
     vessel = _vessel(args)
     mass = _mass_matrix(args, vessel)
     if args.wamit:
-        from hooksim_core.io_wamit import read_wamit
+        from hooksim_core.io.wamit import read_wamit
 
         db = read_wamit(
             args.wamit,
@@ -283,7 +283,7 @@ def cmd_import(args: argparse.Namespace) -> int:
             period_column=args.period_column,
         )
     else:
-        from hooksim_core.io_capytaine import read_netcdf
+        from hooksim_core.io.capytaine import read_netcdf
 
         db = read_netcdf(args.capytaine, mass_matrix=mass, cg_m=args.cg_m)
     path = save_database(db, args.out)

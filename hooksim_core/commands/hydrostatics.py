@@ -10,7 +10,7 @@ from hooksim_core.errors import InputError
 
 
 def _plot(path: str, summary: dict, vessel_name: str) -> None:
-    from hooksim_core.plots import pyplot, save_figure
+    from hooksim_core.analyses.plots import pyplot, save_figure
 
     plt = pyplot()
 
@@ -50,9 +50,9 @@ def _plot(path: str, summary: dict, vessel_name: str) -> None:
 def cmd_hydrostatics(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from hooksim_core.hull import load_hull
-    from hooksim_core.hydrostatics import gz_curve, lever_in_wave
-    from hooksim_core.io_toml import load_vessel, load_vessel_hull
+    from hooksim_core.hydro.hull import load_hull
+    from hooksim_core.hydro.hydrostatics import gz_curve, lever_in_wave
+    from hooksim_core.io.toml import load_vessel, load_vessel_hull
 
     vessel = load_vessel(args.vessel)
     hull = load_hull(args.hull) if args.hull else load_vessel_hull(args.vessel)

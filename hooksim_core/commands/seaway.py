@@ -25,7 +25,7 @@ def _number(text: str) -> float:
 
 
 def _sea_state(args: argparse.Namespace):
-    from hooksim_core.seaway import SeaState
+    from hooksim_core.waves.seaway import SeaState
 
     spectrum = _SPECTRUM_NAMES[args.spectrum]
     heading = math.radians(args.heading_deg) if math.isfinite(args.heading_deg) else args.heading_deg
@@ -39,7 +39,7 @@ def _sea_state(args: argparse.Namespace):
 
 
 def _stats(elevation: np.ndarray, sample_dt_s: float, segment_s: float, hs_target: float) -> tuple:
-    from hooksim_core.seaway import peak_period, realised_spectrum
+    from hooksim_core.waves.seaway import peak_period, realised_spectrum
 
     m0 = np.var(elevation, axis=-1)
     omega, density = realised_spectrum(elevation, sample_dt_s, segment_s)
@@ -62,7 +62,7 @@ def _stats(elevation: np.ndarray, sample_dt_s: float, segment_s: float, hs_targe
 
 
 def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float) -> None:
-    from hooksim_core.plots import pyplot, save_figure
+    from hooksim_core.analyses.plots import pyplot, save_figure
 
     plt = pyplot()
 
@@ -88,12 +88,12 @@ def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float
 
 
 def cmd_seaway(args: argparse.Namespace) -> int:
-    from hooksim_core.dynamics import INPUT_CHANNELS
-    from hooksim_core.io_toml import load_vessel
-    from hooksim_core.linear_response import provisional_case_study_response
-    from hooksim_core.seaway import TimeGrid
-    from hooksim_core.spectra import period_from_tp
-    from hooksim_core.synthesis import BatchSynthesis
+    from hooksim_core.io.toml import load_vessel
+    from hooksim_core.model.dynamics import INPUT_CHANNELS
+    from hooksim_core.waves.linear_response import provisional_case_study_response
+    from hooksim_core.waves.seaway import TimeGrid
+    from hooksim_core.waves.spectra import period_from_tp
+    from hooksim_core.waves.synthesis import BatchSynthesis
 
     if args.seeds < 1:
         raise InputError(f"--seeds = {args.seeds}: the number of realisations must be >= 1")
@@ -179,8 +179,8 @@ def cmd_seaway(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from hooksim_core.dynamics import DEFAULT_DT_S
-    from hooksim_core.seaway import DEFAULT_WELCH_SEGMENT_S
+    from hooksim_core.model.dynamics import DEFAULT_DT_S
+    from hooksim_core.waves.seaway import DEFAULT_WELCH_SEGMENT_S
 
     p = sub.add_parser(
         "seaway",

@@ -32,7 +32,7 @@ def _positive_int(text: str) -> int:
 
 
 def cmd_record(args: argparse.Namespace) -> int:
-    from hooksim_ros.recorder import record
+    from hooksim_ros.bag.recorder import record
 
     summary = record(
         args.out,
@@ -53,7 +53,7 @@ def cmd_record(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from hooksim_ros.player import parse_remaps, replay
+    from hooksim_ros.bag.player import parse_remaps, replay
 
     remaps = [item for group in (args.remap or []) for item in group]
     summary = replay(
@@ -76,7 +76,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag_tools import bag_info, format_info
+    from hooksim_ros.bag.tools import bag_info, format_info
 
     info = bag_info(args.file)
     if args.json:
@@ -87,7 +87,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag_tools import export_csv
+    from hooksim_ros.bag.tools import export_csv
 
     result = export_csv(args.file, args.topic, args.csv, max_array=args.max_array)
     if args.json:
@@ -101,7 +101,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_repair(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag_tools import repair
+    from hooksim_ros.bag.tools import repair
 
     result = repair(args.file, args.out, force=args.force)
     if args.json:

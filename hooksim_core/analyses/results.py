@@ -1,0 +1,49 @@
+"""What the analyses report from the integrator's running statistics (pure functions, SI inside).
+
+``stats`` arrays are the integrator's ``BatchState.stats``, shape (n_realisations, N_STATS), channels
+``dynamics.STAT_CHANNELS``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hooksim_core.analyses.capability_search import pooled_rms, velocity_rms
+from hooksim_core.model.description import GRAVITY_M_S2, Lift
+
+
+def static_bending_moment_upright_nm(lift: Lift) -> float:
+    """|n_stat,upright| of Eq. 23: the load's weight at the tip about the foundation, ship upright [N m]."""
+    dx, dy, _ = lift.crane_tip_ship_m - lift.crane_foundation_ship_m
+    return lift.load_mass_kg * GRAVITY_M_S2 * math.hypot(dx, dy)
+
+
+def realisation_summary(stats: np.ndarray) -> dict:
+    """The criteria and extremes of one realisation (``stats`` shape (N_STATS,)), in SI units and degrees."""
+    return {
+        "rms_velocity_relative_m_s": float(velocity_rms(stats, "relative")),
+        "rms_velocity_absolute_m_s": float(velocity_rms(stats, "absolute")),
+        "max_roll_deg": math.degrees(stats[12]),
+        "max_abs_alpha_deg": math.degrees(stats[13]),
+        "max_abs_beta_deg": math.degrees(stats[14]),
+        "max_rope_tension_n": float(stats[15]),
+        "max_bending_moment_nm": float(stats[16]),
+        "max_abs_torsion_nm": float(stats[17]),
+    }
+
+
+def pooled_summary(stats: np.ndarray) -> dict:
+    """Over equally long realisations (``stats`` shape (n, N_STATS)): pooled RMS, overall maxima."""
+    per = [realisation_summary(s) for s in stats]
+    pooled = {key: max(p[key] for p in per) for key in per[0] if key.startswith("max_")}
+    for frame in ("relative", "absolute"):
+        key = f"rms_velocity_{frame}_m_s"
+        pooled[key] = pooled_rms(np.array([p[key] for p in per]))
+    return pooled
+
+
+def dynamic_amplification_factor(stats: np.ndarray, lift: Lift) -> float:
+    """DAF of Eq. 23: max bending moment over all realisations / the static upright value [-]."""
+    return float(np.max(stats[:, 16]) / static_bending_moment_upright_nm(lift))

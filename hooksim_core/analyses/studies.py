@@ -1,0 +1,514 @@
+"""The analyses planners run: seaway simulations, the roll RAO, capability diagrams and the DAF.
+
+Data flow: (vessel, lift) -> CoupledModel; (LinearResponse, SeaState, seed) -> synthesised inputs in
+chunks -> integrator -> statistics -> criteria.  The linear inputs scale exactly with Hs, so every Hs of a
+search or a DAF curve reuses one synthesised seaway per (period, heading, realisation), rescaled per lane
+of the integrator (common random numbers: the curves are smooth in Hs).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
+from hooksim_core.analyses.capability_table import CapabilityTable
+from hooksim_core.analyses.results import static_bending_moment_upright_nm
+from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
+from hooksim_core.model.dynamics import (
+    DEFAULT_DT_S,
+    N_INPUTS,
+    N_OUTPUTS,
+    STATUS_OK,
+    BatchState,
+    CoupledModel,
+    build_model,
+    integrate,
+    integrate_rows,
+)
+from hooksim_core.model.frequency_domain import coupled_response, linearise
+from hooksim_core.model.linear import static_equilibrium
+from hooksim_core.waves.linear_response import LinearResponse
+from hooksim_core.waves.seaway import SeaState, TimeGrid, WaveComponents
+from hooksim_core.waves.synthesis import (
+    DEFAULT_CHUNK_S,
+    DIRECT_CHANNELS,
+    N_DIRECT,
+    BatchSynthesis,
+    fft_channel_series,
+    signal_coefficients,
+)
+
+DEFAULT_SEED = 0
+DEFAULT_SPREADING_S = 5.0  # cos^2s((theta - mean) / 2) with s = 5: about the classic cos^2 spreading
+DEFAULT_GAMMA = 3.3  # fixed, so that a sea state scales exactly with Hs (no Tp / sqrt(Hs) rule)
+DEFAULT_WARMUP_S = 120.0  # integrated before the statistics start: the start-up transient from rest
+SYNTHESIS_BLOCK = 32  # realisations synthesised together (two of the kernel's 16-lane blocks)
+
+Progress = Callable[[float], None]  # called with the fraction done, 0 .. 1
+
+
+def default_response(vessel: Vessel) -> LinearResponse:
+    """The linear responses used when none is given: for the case-study vessel its shipped BEM database
+    (``hooksim_core/data/case_study_hydro.npz``, Capytaine); for any other vessel the closed-form
+    box-hull estimate of ``linear_response.provisional_case_study_response`` (rough: bring a database)."""
+    from hooksim_core.io.toml import case_study_vessel
+
+    if vessel.name == case_study_vessel().name:
+        from hooksim_core.hydro.database import case_study_linear_response
+
+        return case_study_linear_response(vessel)
+    from hooksim_core.waves.linear_response import provisional_case_study_response
+
+    return provisional_case_study_response(vessel)
+
+
+def analysis_model(vessel: Vessel, lift: Lift, hull=None) -> CoupledModel:
+    """The model the analyses integrate: with a hull, the righting lever in the equivalent wave
+    (``hydrostatics.lever_table``, from the on-disk cache of ``hydro.lever_cache`` or built, about 2 s);
+    without, the vessel's calm-water GZ curve."""
+    if hull is None:
+        return build_model(vessel, lift)
+    from hooksim_core.hydro.lever_cache import cached_lever_table
+
+    return build_model(vessel, lift, **cached_lever_table(hull, vessel).model_kwargs())
+
+
+def _chunk_and_warmup_steps(dt_s: float, warmup_s: float) -> tuple[int, int]:
+    """Steps per synthesis chunk, and the warm-up rounded up to whole chunks [steps]."""
+    chunk_steps = max(1, int(round(DEFAULT_CHUNK_S / dt_s)))
+    return chunk_steps, math.ceil(warmup_s / dt_s / chunk_steps) * chunk_steps
+
+
+def _start_states(model: CoupledModel, n: int) -> BatchState:
+    y0 = np.zeros(6)
+    y0[:3] = static_equilibrium(model)
+    return BatchState.start(np.tile(y0, (n, 1)))
+
+
+@dataclass(frozen=True)
+class SeawayRun:
+    """A batch of realisations of one sea state.
+
+    Attributes
+    ----------
+    stats : np.ndarray, shape (n_realisations, N_STATS)
+        Running statistics after the warm-up (``dynamics.STAT_CHANNELS``).
+    outputs : np.ndarray or None, shape (n_realisations, n_steps, N_OUTPUTS)
+        Time series after the warm-up when recorded (``dynamics.OUTPUT_CHANNELS``).
+    elevation_m : np.ndarray or None, shape (n_realisations, n_steps)
+        Wave elevation at the CG [m] at the same times, when recorded.
+    time_s : np.ndarray or None, shape (n_steps,)
+    simulated_s : float
+        Simulated time, all realisations, warm-up included [s].
+    wall_s : float
+    divergence : list of str
+        One line per realisation that diverged (its statistics stop there).
+    """
+
+    stats: np.ndarray
+    outputs: np.ndarray | None
+    elevation_m: np.ndarray | None
+    time_s: np.ndarray | None
+    simulated_s: float
+    wall_s: float
+    divergence: list[str]
+
+
+def run_seaway(
+    model: CoupledModel,
+    response: LinearResponse,
+    sea_state: SeaState,
+    realisations: Sequence[int],
+    duration_s: float,
+    dt_s: float = DEFAULT_DT_S,
+    seed: int = DEFAULT_SEED,
+    record: bool = False,
+    warmup_s: float = DEFAULT_WARMUP_S,
+    progress: Progress | None = None,
+) -> SeawayRun:
+    """Simulate ``realisations`` of (sea state, seed) for ``duration_s`` [s] after a warm-up.
+
+    The warm-up (``warmup_s`` rounded up to whole synthesis chunks) is integrated but kept out of the
+    statistics and the recorded series: the ship starts at rest in its static equilibrium.
+    """
+    start = time.perf_counter()
+    realisations = [int(r) for r in realisations]
+    n = len(realisations)
+    chunk_steps, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
+    keep_steps = max(1, int(round(duration_s / dt_s)))
+    grid = TimeGrid.for_duration((warm_steps + keep_steps) * dt_s, dt_s)
+    synthesis = BatchSynthesis(response, sea_state, model.vessel.length_pp_m, seed, grid)
+    outputs = np.full((n, keep_steps, N_OUTPUTS), np.nan) if record else None
+    elevation = np.full((n, keep_steps), np.nan) if record else None
+    states: dict[int, BatchState] = {}
+    n_chunks = math.ceil(n / SYNTHESIS_BLOCK) * math.ceil(grid.n_steps / chunk_steps)
+    for done, chunk in enumerate(
+        synthesis.iter_chunks(realisations, DEFAULT_CHUNK_S, SYNTHESIS_BLOCK, elevation=record), start=1
+    ):
+        if chunk.block not in states:
+            states[chunk.block] = _start_states(model, len(chunk.realisations))
+        s0 = int(round(chunk.t0_s / dt_s))
+        keep = s0 >= warm_steps
+        out = integrate(
+            model, chunk.inputs, dt_s, states[chunk.block], record=record and keep, accumulate=keep
+        )
+        if out is not None:
+            lanes = slice(
+                chunk.block * SYNTHESIS_BLOCK, chunk.block * SYNTHESIS_BLOCK + len(chunk.realisations)
+            )
+            rows = slice(s0 - warm_steps, s0 - warm_steps + out.shape[1])
+            outputs[lanes, rows] = out
+            elevation[lanes, rows] = chunk.elevation_m[: 2 * out.shape[1] : 2].T
+        if progress is not None:
+            progress(done / n_chunks)
+    blocks = sorted(states)
+    stats = np.concatenate([states[b].stats for b in blocks])
+    divergence = [
+        f"realisation {realisations[b * SYNTHESIS_BLOCK + int(line.split()[1].rstrip(':'))]}: "
+        + line.split(": ", 1)[1]
+        for b in blocks
+        for line in states[b].divergence_messages()
+    ]
+    return SeawayRun(
+        stats=stats,
+        outputs=outputs,
+        elevation_m=elevation,
+        time_s=np.arange(keep_steps) * dt_s if record else None,
+        simulated_s=n * grid.n_steps * dt_s,
+        wall_s=time.perf_counter() - start,
+        divergence=divergence,
+    )
+
+
+@dataclass(frozen=True)
+class CapabilityResult:
+    """A capability diagram and what it cost.
+
+    Attributes
+    ----------
+    table : CapabilityTable
+    simulations : int
+        Realisation runs of ``duration_s`` each (every seed at every evaluated Hs) [-].
+    evaluations : np.ndarray of int, shape (n_criteria, n_T, n_mu)
+        Hs values evaluated per cell before it converged.
+    simulated_s : float
+        Total simulated time, warm-up included [s].
+    wall_s : float
+        Wall time, synthesis of the inputs included [s].
+    """
+
+    table: CapabilityTable
+    simulations: int
+    evaluations: np.ndarray
+    simulated_s: float
+    wall_s: float
+
+
+def capability(
+    vessel: Vessel,
+    lift: Lift,
+    response: LinearResponse,
+    peak_periods_s: Sequence[float],
+    encounter_angles_rad: Sequence[float],
+    criteria: Sequence[Criterion],
+    n_seeds: int = 5,
+    duration_s: float = 10_000.0,
+    dt_s: float = DEFAULT_DT_S,
+    tol_m: float = 0.01,
+    seed: int = DEFAULT_SEED,
+    spreading_s: float | None = DEFAULT_SPREADING_S,
+    gamma: float = DEFAULT_GAMMA,
+    warmup_s: float = DEFAULT_WARMUP_S,
+    cells_per_group: int = 6,
+    model: CoupledModel | None = None,
+    progress: Progress | None = None,
+) -> CapabilityResult:
+    """Limiting Hs per (criterion, Tp, encounter angle): the search of :func:`capability.next_wave_height`
+    on the pooled load-velocity RMS of ``n_seeds`` realisations of ``duration_s`` each.
+
+    Cells advance in lockstep, a group of ``cells_per_group`` (Tp, mu) cells at a time: the seaway of each
+    cell is synthesised once at Hs = 1 m and held in memory (15 MB per realisation of 10,000 s), and
+    every search step is one batched integration over all the group's pending (cell, Hs) evaluations, the
+    Hs applied as the integrator's per-lane input scale.  A realisation that diverges counts as a
+    violation of every criterion at that Hs.
+    """
+    start = time.perf_counter()
+    model = build_model(vessel, lift) if model is None else model
+    periods = np.asarray(peak_periods_s, dtype=float)
+    angles = np.mod(np.asarray(encounter_angles_rad, dtype=float), 2 * math.pi)
+    n_c, n_t, n_m = len(criteria), len(periods), len(angles)
+    limits = np.full((n_c, n_t, n_m), np.nan)
+    notes = np.full((n_c, n_t, n_m), "", dtype=object)
+    evaluations = np.zeros((n_c, n_t, n_m), dtype=int)
+    _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
+    grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
+    cells = [(t, m) for t in range(n_t) for m in range(n_m)]
+    simulations = 0
+    # The group's seaways at Hs = 1 m, one row per (cell, seed), in one buffer that every group reuses
+    # (fresh memory costs a page fault per 4 KiB at its first write: seconds per group on a virtual machine).
+    buffer = np.empty((min(cells_per_group, len(cells)) * n_seeds, N_INPUTS, grid.n_fft))
+    for g0 in range(0, len(cells), cells_per_group):
+        group = cells[g0 : g0 + cells_per_group]
+        stacked = buffer[: len(group) * n_seeds]
+        for i, (t, m) in enumerate(group):
+            sea = SeaState(1.0, float(periods[t]), float(angles[m]), spreading_s, gamma)
+            synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid)
+            fft_channel_series(
+                response,
+                [synthesis.components(k) for k in range(n_seeds)],
+                vessel.length_pp_m,
+                grid,
+                out=stacked[i * n_seeds : (i + 1) * n_seeds],
+            )
+        signals = (stacked, {cell: i for i, cell in enumerate(group)})
+        history = {(c, t, m): ([], []) for c in range(n_c) for t, m in group}
+        pending = {key: next_wave_height([], [], criteria[key[0]].limit_m_s, tol_m) for key in history}
+        while True:
+            wanted = sorted(
+                {(t, m, outcome.next_hs_m) for (c, t, m), outcome in pending.items() if outcome.next_hs_m}
+            )
+            if not wanted:
+                break
+            values = _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
+            simulations += len(wanted) * n_seeds
+            for (c, t, m), outcome in list(pending.items()):
+                if outcome.next_hs_m is None:
+                    continue
+                rms = values[(t, m, outcome.next_hs_m)][criteria[c].name]
+                hs_list, value_list = history[(c, t, m)]
+                hs_list.append(outcome.next_hs_m)
+                value_list.append(rms)
+                pending[(c, t, m)] = next_wave_height(hs_list, value_list, criteria[c].limit_m_s, tol_m)
+                evaluations[c, t, m] += 1
+            if progress is not None:
+                finished = sum(o.next_hs_m is None for o in pending.values())
+                progress((g0 + len(group) * finished / len(pending)) / len(cells))
+        for (c, t, m), outcome in pending.items():
+            if outcome.limiting_hs_m is not None:
+                limits[c, t, m] = outcome.limiting_hs_m
+            notes[c, t, m] = "" if outcome.message == "converged" else outcome.message
+    table = CapabilityTable(
+        criteria=tuple((c.name, c.limit_m_s) for c in criteria),
+        peak_period_s=periods,
+        encounter_angle_rad=angles,
+        limiting_hs_m=limits,
+        notes=tuple(tuple(tuple(str(x) for x in row) for row in c) for c in notes),
+        vessel=vessel.name,
+        lift=lift.name,
+        lift_config={
+            "crane_tip_ship_m": [float(x) for x in lift.crane_tip_ship_m],
+            "rope_length_m": lift.rope_length_m,
+            "load_mass_kg": lift.load_mass_kg,
+        },
+        provenance={
+            "response": response.source,
+            "seeds": n_seeds,
+            "seed": seed,
+            "duration_s": duration_s,
+            "warmup_s": warm_steps * dt_s,
+            "dt_s": dt_s,
+            "spreading_s": spreading_s,
+            "gamma": gamma,
+            "tol_m": tol_m,
+        },
+    )
+    return CapabilityResult(
+        table, simulations, evaluations, simulations * grid.n_steps * dt_s, time.perf_counter() - start
+    )
+
+
+def _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> BatchState:
+    """Integrate every (cell, hs) of ``wanted`` for all seeds in one batch; lanes i * n_seeds + k.
+
+    ``signals = (stacked, index)``: the integrator's input series at Hs = 1 m, one row per (cell, seed),
+    shape (n_cells * n_seeds, N_INPUTS, n) (:func:`fft_channel_series`), and the position of each cell;
+    each lane reads its cell's seed (rows may repeat) scaled by its Hs (the integrator's input scale)."""
+    stacked, index = signals
+    rows = np.array([index[(t, m)] * n_seeds + k for t, m, _ in wanted for k in range(n_seeds)])
+    scale = np.array([hs for _, _, hs in wanted for _ in range(n_seeds)])
+    state = _start_states(model, len(rows))
+    if warm_steps:
+        integrate_rows(model, stacked, rows, 0, warm_steps, dt_s, state, input_scale=scale)
+    n = grid.n_steps - warm_steps
+    integrate_rows(model, stacked, rows, 2 * warm_steps, n, dt_s, state, accumulate=True, input_scale=scale)
+    return state
+
+
+def _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> dict:
+    """Pooled RMS (relative, absolute) for each (t, m, hs) in ``wanted``; inf where a realisation diverged."""
+    state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
+    failed = state.status != STATUS_OK
+    rel = velocity_rms(state.stats, "relative")
+    ab = velocity_rms(state.stats, "absolute")
+    result = {}
+    for i, key in enumerate(wanted):
+        lanes = slice(i * n_seeds, (i + 1) * n_seeds)
+        broke = bool(np.any(failed[lanes]))
+        result[key] = {
+            "relative": math.inf if broke else pooled_rms(rel[lanes]),
+            "absolute": math.inf if broke else pooled_rms(ab[lanes]),
+        }
+    return result
+
+
+def input_transfer(
+    response: LinearResponse, omega_rad_s: np.ndarray, mu_rad: float, length_m: float
+) -> np.ndarray:
+    """Complex amplitude of every integrator input channel per unit wave amplitude, (N_INPUTS, n_w).
+
+    The synthesis's coefficients (:func:`signal_coefficients`) of unit components: positions from the
+    linear response, rates times -i w, accelerations times -w^2 (e^{-i w t}), the exciting roll moment;
+    the equivalent-wave channels zero (the linear RAO uses the calm-water lever).  ``length_m``: the ship
+    length [m] (the equivalent wave's, whose coefficients are not used here)."""
+    w = np.asarray(omega_rad_s, dtype=float)
+    unit = WaveComponents(w, np.full_like(w, mu_rad), np.ones_like(w), np.zeros_like(w))
+    out = np.zeros((N_INPUTS, len(w)), dtype=complex)
+    out[list(DIRECT_CHANNELS)] = signal_coefficients(response, unit, length_m)[:N_DIRECT]
+    return out
+
+
+@dataclass(frozen=True)
+class RollRao:
+    """Linearised roll RAO per unit wave slope in one heading.
+
+    Attributes
+    ----------
+    omega_rad_s : np.ndarray, shape (n_w,)
+    with_load, without_load : np.ndarray, shape (n_w,)
+        |phi| / (k a), k = w^2 / g, per unit wave slope [-].
+    peaks_with_load_rad_s, peaks_without_load_rad_s : list of float
+        Frequencies of the local maxima [rad/s] (refined by a parabola through the neighbours).
+    """
+
+    omega_rad_s: np.ndarray
+    with_load: np.ndarray
+    without_load: np.ndarray
+    peaks_with_load_rad_s: list[float]
+    peaks_without_load_rad_s: list[float]
+
+
+def _peaks(omega: np.ndarray, value: np.ndarray, prominence: float = 0.02) -> list[float]:
+    inner = np.flatnonzero((value[1:-1] > value[:-2]) & (value[1:-1] >= value[2:])) + 1
+    found = []
+    for i in inner:
+        if value[i] < prominence * value.max():
+            continue
+        y0, y1, y2 = value[i - 1], value[i], value[i + 1]
+        denominator = y0 - 2 * y1 + y2
+        shift = 0.5 * (y0 - y2) / denominator if denominator != 0 else 0.0
+        found.append(float(omega[i] + shift * (omega[i + 1] - omega[i])))
+    return found
+
+
+def roll_rao(
+    vessel: Vessel,
+    lift: Lift,
+    response: LinearResponse,
+    omega_rad_s: np.ndarray | None = None,
+    mu_rad: float = math.pi / 2,
+) -> RollRao:
+    """The linearised roll RAO per unit wave slope with and without the load (the paper's Fig. 5)."""
+    w = np.linspace(0.2, 1.2, 1001) if omega_rad_s is None else np.asarray(omega_rad_s, dtype=float)
+    transfer = input_transfer(response, w, mu_rad, vessel.length_pp_m)
+    slope = w**2 / GRAVITY_M_S2
+    curves = []
+    for chosen in (lift, lift.without_load()):
+        phi = coupled_response(linearise(build_model(vessel, chosen)), w, transfer)[0]
+        curves.append(np.abs(phi) / slope)
+    return RollRao(w, curves[0], curves[1], _peaks(w, curves[0]), _peaks(w, curves[1]))
+
+
+@dataclass(frozen=True)
+class DafCurve:
+    """Dynamic amplification factor of the foundation bending moment vs Hs (Eq. 23, the paper's Fig. 8).
+
+    Attributes
+    ----------
+    peak_period_s : float
+    hs_m : np.ndarray, shape (n_hs,)
+    daf : np.ndarray, shape (n_hs,)
+        max over the realisations of |M_bending| / |M_static, upright| [-]; NaN where a run diverged.
+    simulated_s, wall_s : float
+    """
+
+    peak_period_s: float
+    hs_m: np.ndarray
+    daf: np.ndarray
+    simulated_s: float
+    wall_s: float
+
+
+def daf_curve(
+    vessel: Vessel,
+    lift: Lift,
+    response: LinearResponse,
+    peak_period_s: float,
+    hs_m: Sequence[float],
+    mu_rad: float = math.pi / 2,
+    n_seeds: int = 5,
+    duration_s: float = 10_000.0,
+    dt_s: float = DEFAULT_DT_S,
+    seed: int = DEFAULT_SEED,
+    spreading_s: float | None = DEFAULT_SPREADING_S,
+    gamma: float = DEFAULT_GAMMA,
+    warmup_s: float = DEFAULT_WARMUP_S,
+    model: CoupledModel | None = None,
+) -> DafCurve:
+    """DAF for each Hs, every Hs from the same seaways rescaled (one batched integration per period)."""
+    start = time.perf_counter()
+    model = build_model(vessel, lift) if model is None else model
+    _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
+    grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
+    sea = SeaState(1.0, float(peak_period_s), float(mu_rad), spreading_s, gamma)
+    series = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid).channel_series(range(n_seeds))
+    signals = (series, {(0, 0): 0})
+    hs = np.asarray(list(hs_m), dtype=float)
+    wanted = [(0, 0, float(h)) for h in hs]
+    state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
+    static = static_bending_moment_upright_nm(lift)
+    daf = np.empty(len(hs))
+    for i in range(len(hs)):
+        lanes = slice(i * n_seeds, (i + 1) * n_seeds)
+        broke = np.any(state.status[lanes] != STATUS_OK)
+        daf[i] = math.nan if broke else state.stats[lanes, 16].max() / static
+    return DafCurve(
+        float(peak_period_s), hs, daf, len(hs) * n_seeds * grid.n_steps * dt_s, time.perf_counter() - start
+    )
+
+
+ONBOARD_PEAK_PERIODS_S = (5.0, 7.0, 9.0, 11.0, 13.0, 15.0)
+ONBOARD_ENCOUNTER_ANGLES_DEG = tuple(range(0, 360, 15))
+
+
+def capability_table(
+    vessel: Vessel,
+    lift: Lift,
+    progress: Progress | None = None,
+    n_seeds: int = 3,
+    duration_s: float = 3000.0,
+) -> CapabilityTable:
+    """A capability table for a lift configuration met on board (what the ROS advisor computes when the
+    lift changes to one without a table): both paper criteria at 0.2 m/s, Tp 5 .. 15 s, every 15 deg,
+    shorter runs than a planning study (3 x 3000 s, about a minute on two cores)."""
+    from hooksim_core.io.toml import case_study_vessel, load_vessel_hull
+
+    hull = load_vessel_hull() if vessel.name == case_study_vessel().name else None
+    result = capability(
+        vessel,
+        lift,
+        default_response(vessel),
+        ONBOARD_PEAK_PERIODS_S,
+        np.radians(ONBOARD_ENCOUNTER_ANGLES_DEG),
+        [Criterion("relative", 0.2), Criterion("absolute", 0.2)],
+        n_seeds=n_seeds,
+        duration_s=duration_s,
+        model=analysis_model(vessel, lift, hull),
+        progress=progress,
+    )
+    result.table.provenance.update({"command": "hooksim_core.analyses.studies.capability_table (onboard)"})
+    return result.table

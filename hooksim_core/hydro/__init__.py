@@ -1,0 +1,1 @@
+"""The hull and its hydrodynamics: offsets, hydrostatics and levers, the BEM database."""

@@ -1,0 +1,1 @@
+"""The coupled ship-roll and load-swing model: descriptions, equations, integrator, linearisation."""

@@ -1,0 +1,1 @@
+"""Seaways: spectra, spreading, realisations, the equivalent wave, linear responses, input synthesis."""

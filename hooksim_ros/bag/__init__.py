@@ -1,0 +1,1 @@
+"""MCAP bags as rosbag2 writes them: schemas, writer, reader, recorder, player, tools."""

@@ -1,0 +1,1 @@
+"""The ROS 2 nodes: thin adapters from parameters and messages to hooksim_core and back."""

@@ -1,0 +1,247 @@
+"""The sea-state source: publishes ``sea_state/estimate`` like a wave radar would.
+
+From a scenario (``source:=scenario``; the built-in two-hour build-up or a CSV file, see
+``hooksim_core.onboard.sea_state_source``) or from the simulator's ``sea_state/true``
+(``source:=simulator``), with configurable noise, bias, latency and dropouts
+(``hooksim_core.onboard.sea_state_source.RadarModel``).
+
+One estimate every ``period_s`` of node time (simulation time with ``use_sim_time:=true``), the first as
+soon as the clock runs.  The estimate's stamp is the time of the measurement; with latency it is published
+``latency_s`` later.  Parameters and topics: docs/ros.md.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from hooksim_msgs.msg import SeaState
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from hooksim_core.errors import InputError
+from hooksim_core.onboard.sea_state_source import DelayLine, RadarModel, SeaStateValue, load_scenario
+from hooksim_core.waves.headings import wrap_pi
+from hooksim_ros.common import (
+    ERROR,
+    LATCHED_QOS,
+    OK,
+    STREAM_QOS,
+    WARN,
+    WORLD_FRAME,
+    accepted,
+    declare,
+    diagnostic_array,
+    diagnostic_status,
+    now_s,
+    rejected,
+    run_node,
+    s_to_stamp,
+)
+
+POLL_PERIOD_S = 0.02  # wall clock: checks whether an estimate is due (cheap; works at any time_scale)
+RADAR_PARAMETERS = {
+    # parameter name -> (RadarModel field, factor to the field's unit)
+    "hs_noise_fraction": ("hs_noise_fraction", 1.0),
+    "tp_noise_s": ("tp_noise_s", 1.0),
+    "direction_noise_deg": ("direction_noise_rad", math.pi / 180.0),
+    "hs_bias_m": ("hs_bias_m", 1.0),
+    "tp_bias_s": ("tp_bias_s", 1.0),
+    "direction_bias_deg": ("direction_bias_rad", math.pi / 180.0),
+    "dropout_probability": ("dropout_probability", 1.0),
+}
+
+
+def sea_state_msg(value: SeaStateValue, stamp_s: float, frame_id: str, source: str) -> SeaState:
+    msg = SeaState()
+    msg.header.stamp = s_to_stamp(stamp_s)
+    msg.header.frame_id = frame_id
+    msg.significant_wave_height_m = float(value.hs_m)
+    msg.peak_period_s = float(value.tp_s)
+    msg.mean_direction_from_rad = float(wrap_pi(value.direction_from_rad))
+    msg.spreading_exponent = float(value.spreading_exponent)
+    msg.jonswap_gamma = float(value.jonswap_gamma)
+    msg.source = source
+    return msg
+
+
+def sea_state_value(msg: SeaState) -> SeaStateValue:
+    return SeaStateValue(
+        hs_m=msg.significant_wave_height_m,
+        tp_s=msg.peak_period_s,
+        direction_from_rad=msg.mean_direction_from_rad,
+        spreading_exponent=msg.spreading_exponent,
+        jonswap_gamma=msg.jonswap_gamma,
+    )
+
+
+class SeaStateSource(Node):
+    """Wave-radar-like sea-state estimates from a scenario or from the true sea state."""
+
+    def __init__(self) -> None:
+        super().__init__("sea_state_source")
+        self.source = declare(
+            self,
+            "source",
+            "scenario",
+            "'scenario' (the scenario parameter) or 'simulator' (sea_state/true)",
+            read_only=True,
+            constraints="'scenario' or 'simulator'",
+        )
+        if self.source not in ("scenario", "simulator"):
+            raise InputError(f"parameter source must be 'scenario' or 'simulator', got {self.source!r}")
+        scenario_name = declare(
+            self,
+            "scenario",
+            "demo",
+            "'demo' (built in: two hours, weather building up) or a CSV file",
+            read_only=True,
+        )
+        self.scenario_start_s = declare(
+            self, "scenario_start_s", 0.0, "scenario time at start-up [s]", low=0.0, high=1e7, read_only=True
+        )
+        self.period_s = declare(
+            self, "period_s", 60.0, "time between estimates [s] (node time)", low=0.1, high=3600.0
+        )
+        latency = declare(
+            self, "latency_s", 0.0, "delay from measurement to publication [s]", low=0.0, high=3600.0
+        )
+        declare(
+            self, "hs_noise_fraction", 0.0, "standard deviation of the Hs error / Hs [-]", low=0.0, high=1.0
+        )
+        declare(self, "tp_noise_s", 0.0, "standard deviation of the Tp error [s]", low=0.0, high=5.0)
+        declare(
+            self,
+            "direction_noise_deg",
+            0.0,
+            "standard deviation of the direction error [deg]",
+            low=0.0,
+            high=90.0,
+        )
+        declare(self, "hs_bias_m", 0.0, "Hs bias [m]", low=-5.0, high=5.0)
+        declare(self, "tp_bias_s", 0.0, "Tp bias [s]", low=-5.0, high=5.0)
+        declare(self, "direction_bias_deg", 0.0, "direction bias [deg]", low=-180.0, high=180.0)
+        declare(
+            self, "dropout_probability", 0.0, "probability that an estimate is lost [-]", low=0.0, high=1.0
+        )
+        seed = declare(
+            self, "seed", 0, "seed of the measurement errors", low=0, high=2**31 - 1, read_only=True
+        )
+        self.frame_id = declare(self, "frame_id", WORLD_FRAME, "ENU frame of the direction", read_only=True)
+
+        self.scenario = load_scenario(scenario_name) if self.source == "scenario" else None
+        self.radar = self._radar_model({})
+        self.delay = DelayLine(latency)
+        self.rng = np.random.default_rng(seed)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self.publisher = self.create_publisher(SeaState, "sea_state/estimate", STREAM_QOS)
+        self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", STREAM_QOS)
+        self.true_value: SeaStateValue | None = None
+        if self.source == "simulator":
+            self.create_subscription(SeaState, "sea_state/true", self._on_true, LATCHED_QOS)
+        self.started_at_s: float | None = None  # node time of the scenario start
+        self.next_due_s: float | None = None
+        self.published = self.dropouts = self.missing_true = 0
+        self.last: SeaStateValue | None = None
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
+        self.create_timer(1.0, self._publish_diagnostics, clock=wall)
+        where = f"scenario {self.scenario.name!r}" if self.scenario else "sea_state/true"
+        self.get_logger().info(f"sea-state estimates from {where} every {self.period_s:g} s")
+
+    # ------------------------------------------------------------------------------------ parameters
+
+    def _radar_model(self, changes: dict) -> RadarModel:
+        fields = {}
+        for name, (field, factor) in RADAR_PARAMETERS.items():
+            value = changes[name] if name in changes else self.get_parameter(name).value
+            fields[field] = float(value) * factor
+        return RadarModel(**fields)
+
+    def _on_set_parameters(self, parameters):
+        changes = {p.name: p.value for p in parameters}
+        try:
+            radar = self._radar_model(changes)
+            delay = DelayLine(changes["latency_s"]) if "latency_s" in changes else None
+        except InputError as exc:
+            return rejected(str(exc))
+        self.radar = radar
+        if delay is not None:
+            for item in self.delay.pop_due(math.inf):  # keep what is in flight
+                delay.push(*item)
+            self.delay = delay
+        if "period_s" in changes:
+            self.period_s = float(changes["period_s"])
+        return accepted()
+
+    # --------------------------------------------------------------------------------------- inputs
+
+    def _on_true(self, msg: SeaState) -> None:
+        self.true_value = sea_state_value(msg)
+
+    # ------------------------------------------------------------------------------------ estimates
+
+    def _poll(self) -> None:
+        now = now_s(self)
+        if now <= 0.0:  # use_sim_time and no /clock yet
+            return
+        if self.started_at_s is None:
+            self.started_at_s = self.next_due_s = now
+        if now >= self.next_due_s:
+            # Skip estimates that were missed (the clock jumped); the next is one period after this one.
+            periods = math.floor((now - self.next_due_s) / self.period_s) + 1
+            self.next_due_s += periods * self.period_s
+            self._measure(now)
+        for stamp, value in self.delay.pop_due(now):
+            self.publisher.publish(sea_state_msg(value, stamp, self.frame_id, self._source_name()))
+            self.published += 1
+
+    def _source_name(self) -> str:
+        return f"wave_radar({'scenario ' + self.scenario.name if self.scenario else 'sea_state/true'})"
+
+    def _measure(self, now: float) -> None:
+        if self.scenario is not None:
+            true = self.scenario.at(now - self.started_at_s + self.scenario_start_s)
+        elif self.true_value is not None:
+            true = self.true_value
+        else:
+            self.missing_true += 1
+            return
+        value = self.radar.measure(true, self.rng)
+        if value is None:
+            self.dropouts += 1
+            return
+        self.last = value
+        self.delay.push(now, value)
+
+    def _publish_diagnostics(self) -> None:
+        values = {
+            "source": self.source,
+            "published": self.published,
+            "dropouts": self.dropouts,
+            "in_flight": len(self.delay),
+            "period_s": self.period_s,
+            "latency_s": self.delay.latency_s,
+        }
+        if self.last is not None:
+            values.update(last_hs_m=self.last.hs_m, last_tp_s=self.last.tp_s)
+        if self.scenario is not None and self.started_at_s is not None:
+            values["scenario_time_s"] = now_s(self) - self.started_at_s + self.scenario_start_s
+        if self.started_at_s is None:
+            level, message = WARN, "waiting for the clock (use_sim_time and no /clock yet?)"
+        elif self.source == "simulator" and self.true_value is None:
+            level, message = ERROR, "no sea_state/true received yet: no estimates"
+        else:
+            level, message = OK, f"{self.published} estimates published"
+        self.diagnostics.publish(diagnostic_array(self, [diagnostic_status(self, level, message, values)]))
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(SeaStateSource, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

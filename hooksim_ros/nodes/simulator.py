@@ -1,0 +1,620 @@
+"""The simulator: the ship with its hanging load in irregular waves, live, as ROS 2 topics.
+
+One realisation of ``hooksim_core.onboard.live.LiveSimulation`` (streaming synthesis + the compiled
+integrator, one output period per chunk) advanced against the wall clock at ``time_scale`` (1 = real time; any
+other value also publishes ``/clock`` for nodes with ``use_sim_time:=true``).  Runs endlessly (``duration_s``
+0) or until ``duration_s`` of simulated time, then exits.
+
+Publishes (REP-103 frames; QoS and rates in the README's topic table):
+
+- ``ship/pose`` geometry_msgs/PoseStamped, frame ``world`` (ENU): the CG and the attitude;
+- ``ship/twist`` geometry_msgs/TwistStamped, frame ``base_link``: CG velocity and angular velocity;
+- ``ship/imu`` sensor_msgs/Imu, frame ``base_link``: a motion reference unit at the CG;
+- ``load/state`` hooksim_msgs/LoadState; ``load/position`` geometry_msgs/PointStamped (frame ``world``);
+- ``crane/moment`` geometry_msgs/WrenchStamped, frame ``crane_foundation`` (parallel to base_link, origin
+  at the foundation point): force = rope force on the crane tip, torque = foundation moment (x, y bending,
+  z torsion);
+- ``sea_state/true`` hooksim_msgs/SeaState and ``lift/config`` hooksim_msgs/LiftConfig, latched, on change;
+- ``/clock`` (time_scale != 1) and ``/diagnostics`` (1 Hz wall: real-time factor, overruns, divergences).
+
+Sea state, heading and lift may change at run time (``ros2 param set`` or any parameter client): values are
+checked (ranges, steepness, crane tip above the keel) and a bad one is refused with the reason; a sea-state
+or heading change blends in over ``blend_time_s``.  A numerical divergence is reported (log, diagnostics)
+and the simulation re-initialises at the static equilibrium and runs on.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+from dataclasses import replace
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
+from hooksim_msgs.msg import LiftConfig, LoadState, SeaState
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.node import Node
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import Imu
+
+from hooksim_core.errors import HooksimError, InputError
+from hooksim_core.io.toml import check_lift_fits_vessel, load_lift, load_vessel
+from hooksim_core.onboard.live import (
+    O_ALPHA,
+    O_BETA,
+    O_LOAD_SHIP,
+    O_LOAD_V_REL,
+    O_MOMENT,
+    O_ROPE_FORCE,
+    O_TENSION,
+    LiveSea,
+    LiveSimulation,
+    load_world,
+    ship_kinematics,
+)
+from hooksim_core.onboard.sea_state_source import SeaStateValue, load_scenario
+from hooksim_core.waves.headings import wrap_pi
+from hooksim_ros.common import (
+    CRANE_FRAME,
+    ERROR,
+    LATCHED_QOS,
+    OK,
+    SHIP_FRAME,
+    STREAM_QOS,
+    WARN,
+    WORLD_FRAME,
+    accepted,
+    declare,
+    diagnostic_array,
+    diagnostic_status,
+    finite,
+    rejected,
+    run_node,
+    s_to_stamp,
+)
+from hooksim_ros.nodes.sea_state import sea_state_msg
+
+SEA_PARAMETERS = ("hs_m", "tp_s", "wave_direction_from_deg", "spreading_exponent", "jonswap_gamma")
+LIFT_PARAMETERS = ("crane_tip_ship_m", "rope_length_m", "load_mass_kg")
+MIN_SLEEP_S = 0.01  # faster than real time: the loop wakes at most 100 times a second (and so does /clock)
+MAX_LAG_S = 0.5  # behind the wall clock by more than this: an overrun, the backlog is dropped
+
+
+class Simulator(Node):
+    """Live ship-and-load simulation publishing REP-103 ship, load and crane topics."""
+
+    def __init__(self) -> None:
+        super().__init__("simulator")
+        vessel_file = declare(
+            self, "vessel_file", "", "vessel (hooksim-vessel/1 TOML); '' = case study", read_only=True
+        )
+        lift_file = declare(
+            self, "lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True
+        )
+        self.vessel = load_vessel(vessel_file or None)
+        self.base_lift = load_lift(lift_file or None)
+        check_lift_fits_vessel(self.base_lift, self.vessel, lift_file or None, vessel_file or None)
+        lift = self.base_lift
+        declare(
+            self,
+            "crane_tip_ship_m",
+            [float(v) for v in lift.crane_tip_ship_m],
+            "crane tip [x, y, z] in base_link from the CG [m]",
+            constraints="3 finite values; z above the keel",
+        )
+        declare(
+            self,
+            "rope_length_m",
+            float(lift.rope_length_m),
+            "rope length tip to load [m]",
+            low=1.0,
+            high=200.0,
+        )
+        declare(self, "load_mass_kg", float(lift.load_mass_kg), "load mass [kg]", low=0.0, high=5.0e6)
+        declare(self, "hs_m", 2.0, "significant wave height [m] (0 = calm)", low=0.0, high=20.0)
+        declare(self, "tp_s", 9.0, "peak period [s]", low=1.0, high=30.0)
+        declare(
+            self,
+            "wave_direction_from_deg",
+            -75.0,
+            "mean direction waves come FROM, ENU [deg]",
+            low=-360.0,
+            high=360.0,
+        )
+        declare(
+            self,
+            "spreading_exponent",
+            10.0,
+            "cos-2s spreading s [-] (0 or 1000 = long-crested)",
+            low=0.0,
+            high=1000.0,
+        )
+        declare(self, "jonswap_gamma", 3.3, "JONSWAP peak enhancement [-]", low=1.0, high=10.0)
+        lever = declare(
+            self,
+            "lever",
+            "waves",
+            "righting lever: 'waves' (equivalent wave, from the vessel's hull, as the analyses) or 'calm'",
+            read_only=True,
+            constraints="'waves' or 'calm'",
+        )
+        scenario = declare(
+            self,
+            "sea_state_scenario",
+            "",
+            "'' = the sea-state parameters; 'demo' or a scenario CSV = follow that scenario",
+            read_only=True,
+        )
+        self.scenario_update_s = declare(
+            self,
+            "scenario_update_s",
+            300.0,
+            "re-sample the followed scenario every [s]",
+            low=10.0,
+            high=86400.0,
+            read_only=True,
+        )
+        declare(
+            self,
+            "ship_yaw_deg",
+            0.0,
+            "mean heading, ENU yaw (0 = East, 90 = North) [deg]",
+            low=-360.0,
+            high=360.0,
+        )
+        declare(
+            self, "blend_time_s", 60.0, "fade time of a sea-state or heading change [s]", low=0.0, high=3600.0
+        )
+        seed = declare(self, "seed", 0, "seaway seed", low=0, high=2**31 - 1, read_only=True)
+        rate = declare(
+            self,
+            "output_rate_hz",
+            20.0,
+            "output rate [Hz of simulated time]",
+            low=1.0,
+            high=100.0,
+            read_only=True,
+        )
+        self.time_scale = declare(
+            self,
+            "time_scale",
+            1.0,
+            "simulated s per wall s (1 = real time)",
+            low=0.01,
+            high=10000.0,
+            read_only=True,
+        )
+        self.duration_s = declare(
+            self,
+            "duration_s",
+            0.0,
+            "simulated time, then exit [s] (0 = endless)",
+            low=0.0,
+            high=1e9,
+            read_only=True,
+        )
+        self.clock_start_s = declare(
+            self,
+            "clock_start_s",
+            0.0,
+            "stamp of simulated time 0 [s since 1970] (0 = the wall clock at start-up)",
+            low=0.0,
+            high=1e10,
+            read_only=True,
+        )
+        self.wait_for_clock_subscribers = declare(
+            self,
+            "wait_for_clock_subscribers",
+            0,
+            "hold simulated time at 0 until this many /clock subscribers (use_sim_time nodes) are there",
+            low=0,
+            high=100,
+            read_only=True,
+        )
+        n_components = declare(
+            self, "n_components", 300, "wave components per realisation", low=10, high=5000, read_only=True
+        )
+        swing_limit = declare(
+            self,
+            "swing_limit_deg",
+            75.0,
+            "load swing beyond which the integration counts as diverged (model validity) [deg]",
+            low=0.001,
+            high=89.0,
+            read_only=True,
+        )
+        self.world_frame = declare(self, "world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True)
+        self.ship_frame = declare(self, "ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True)
+        self.crane_frame = declare(
+            self, "crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True
+        )
+
+        self.scenario = load_scenario(scenario) if scenario else None
+        self.output_period_s = 1.0 / rate
+        self.live = LiveSimulation(
+            vessel=self.vessel,
+            lift=self._lift({}),
+            sea=self._sea({}),
+            ship_yaw_rad=math.radians(self.get_parameter("ship_yaw_deg").value),
+            seed=seed,
+            output_period_s=self.output_period_s,
+            blend_time_s=self.get_parameter("blend_time_s").value,
+            n_components=n_components,
+            swing_limit_rad=math.radians(swing_limit),
+            # Faster than real time: synthesise the inputs of up to 1 s (simulated) of chunks together.
+            lookahead=max(1, round(min(1.0, 0.01 * self.time_scale) * rate)),
+            model_kwargs=self._lever_kwargs(lever, vessel_file),
+        )
+        self.next_scenario_s = math.inf
+        if self.scenario is not None:
+            self.live.blend_time_s, blend = 0.0, self.live.blend_time_s
+            self._follow_scenario()
+            self.live.blend_time_s = blend
+        self.lock = threading.Lock()  # the loop thread and the parameter callbacks share self.live
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        # Streams without rclpy's default QoS-event handlers: each one is a waitable that the executor
+        # adds to its wait set at every wake-up (about a third of the CPU at 20 Hz real time); a
+        # subscriber asking for an incompatible QoS is told so on its own side.
+        quiet = PublisherEventCallbacks(use_default_callbacks=False)
+
+        def stream(kind, topic: str):
+            return self.create_publisher(kind, topic, STREAM_QOS, event_callbacks=quiet)
+
+        self.pub_pose = stream(PoseStamped, "ship/pose")
+        self.pub_twist = stream(TwistStamped, "ship/twist")
+        self.pub_imu = stream(Imu, "ship/imu")
+        self.pub_load = stream(LoadState, "load/state")
+        self.pub_point = stream(PointStamped, "load/position")
+        self.pub_wrench = stream(WrenchStamped, "crane/moment")
+        self.pub_sea = self.create_publisher(SeaState, "sea_state/true", LATCHED_QOS)
+        self.pub_lift = self.create_publisher(LiftConfig, "lift/config", LATCHED_QOS)
+        self.pub_diag = stream(DiagnosticArray, "/diagnostics")
+        self.pub_clock = stream(ClockMsg, "/clock") if self.time_scale != 1.0 else None
+        self._messages()
+
+        # Stamps (and /clock) = epoch + simulated time.
+        self.epoch_s = self.clock_start_s if self.clock_start_s > 0 else time.time()
+        self.wall_anchor, self.sim_anchor = time.monotonic(), 0.0
+        self.overruns = 0
+        self.waiting = self.wait_for_clock_subscribers > 0
+        self.last_divergence = ""
+        self.published = 0
+        self.finished = Future()  # completed when the loop ends (duration_s reached, or a failure)
+        self.loop_error: Exception | None = None
+        self._diag_prev = (time.monotonic(), 0.0, time.process_time())
+        self.rtf = self.cpu_fraction = math.nan
+        self._publish_sea_state()
+        self._publish_lift_config()
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0, self._publish_diagnostics, clock=wall)
+        self.stop_event = threading.Event()
+        self.done_guard = self.create_guard_condition(self._on_done)
+        self.loop = threading.Thread(target=self._run, name="simulation", daemon=True)
+        self.loop.start()
+        self.get_logger().info(
+            f"{self.vessel.name}: {rate:g} Hz outputs at time_scale {self.time_scale:g}"
+            + (f", following scenario {self.scenario.name!r}" if self.scenario else "")
+            + (f", for {self.duration_s:g} s" if self.duration_s else ", endless")
+        )
+
+    # ------------------------------------------------------------------------------------ parameters
+
+    def _lever_kwargs(self, lever: str, vessel_file: str) -> dict:
+        """build_model arguments for the righting lever (the choice of ``hooksim capability --lever``)."""
+        if lever not in ("waves", "calm"):
+            raise InputError(f"parameter lever must be 'waves' or 'calm', got {lever!r}")
+        if lever == "calm":
+            return {}
+        from hooksim_core.hydro.lever_cache import cached_lever_table
+        from hooksim_core.io.toml import load_vessel_hull
+
+        try:
+            hull = load_vessel_hull(vessel_file or None)
+        except InputError as exc:
+            if "no [hull] table" not in str(exc):
+                raise
+            self.get_logger().warn(f"{exc}: the righting lever is the calm-water GZ curve")
+            return {}
+        return cached_lever_table(hull, self.vessel).model_kwargs()
+
+    def _value(self, name: str, changes: dict):
+        return changes[name] if name in changes else self.get_parameter(name).value
+
+    def _sea(self, changes: dict) -> LiveSea:
+        return LiveSea(
+            hs_m=float(self._value("hs_m", changes)),
+            tp_s=float(self._value("tp_s", changes)),
+            direction_from_rad=wrap_pi(math.radians(self._value("wave_direction_from_deg", changes))),
+            spreading_exponent=float(self._value("spreading_exponent", changes)),
+            jonswap_gamma=float(self._value("jonswap_gamma", changes)),
+        )
+
+    def _lift(self, changes: dict):
+        tip = list(self._value("crane_tip_ship_m", changes))
+        if len(tip) != 3 or not all(finite(v) for v in tip):
+            raise InputError(f"crane_tip_ship_m must be 3 finite numbers [m], got {tip}")
+        lift = replace(
+            self.base_lift,
+            crane_tip_ship_m=np.array(tip, dtype=float),
+            rope_length_m=float(self._value("rope_length_m", changes)),
+            load_mass_kg=float(self._value("load_mass_kg", changes)),
+        )
+        if not lift.rope_length_m > 0:
+            raise InputError(f"rope_length_m must be > 0 m, got {lift.rope_length_m}")
+        check_lift_fits_vessel(lift, self.vessel, "parameters", None)
+        return lift
+
+    def _on_set_parameters(self, parameters):
+        with self.lock:
+            return self._set_parameters(parameters)
+
+    def _set_parameters(self, parameters):
+        changes = {p.name: p.value for p in parameters}
+        try:
+            lift = self._lift(changes) if any(n in changes for n in LIFT_PARAMETERS) else None
+            sea_change = any(n in changes for n in SEA_PARAMETERS)
+            if sea_change and self.scenario is not None:
+                raise InputError(
+                    f"the sea state follows the scenario {self.scenario.name!r} (sea_state_scenario)"
+                )
+            yaw = math.radians(changes["ship_yaw_deg"]) if "ship_yaw_deg" in changes else None
+            if "blend_time_s" in changes:
+                self.live.blend_time_s = float(changes["blend_time_s"])
+            if sea_change or yaw is not None:
+                self.live.set_sea(self._sea(changes) if sea_change else self.live.sea, yaw)  # validates
+        except (HooksimError, ValueError) as exc:
+            return rejected(str(exc))
+        if lift is not None:
+            self.live.set_lift(lift)
+            self._publish_lift_config()
+            self.get_logger().info(
+                f"lift: tip {lift.crane_tip_ship_m.tolist()} m, rope {lift.rope_length_m:g} m, "
+                f"load {lift.load_mass_kg:g} kg"
+            )
+        if sea_change:
+            self._publish_sea_state()
+            self.get_logger().info(
+                f"sea state {self.live.sea}: blending in over {self.live.blend_time_s:g} s"
+            )
+        return accepted()
+
+    def _follow_scenario(self) -> None:
+        value = self.scenario.at(self.live.time_s)
+        sea = LiveSea(
+            value.hs_m, value.tp_s, value.direction_from_rad, value.spreading_exponent, value.jonswap_gamma
+        )
+        try:
+            self.live.set_sea(sea)
+        except HooksimError as exc:
+            self.get_logger().error(f"scenario at t = {self.live.time_s:.0f} s: {exc}; keeping the sea state")
+        self.next_scenario_s = self.live.time_s + self.scenario_update_s
+
+    # --------------------------------------------------------------------------------------- messages
+
+    def _messages(self) -> None:
+        """Message objects, filled and published again for every sample (publishing serialises at once)."""
+        self.m_pose, self.m_twist, self.m_imu = PoseStamped(), TwistStamped(), Imu()
+        self.m_load, self.m_point, self.m_wrench = LoadState(), PointStamped(), WrenchStamped()
+        self.m_pose.header.frame_id = self.m_point.header.frame_id = self.world_frame
+        self.m_load.header.frame_id = self.world_frame
+        self.m_twist.header.frame_id = self.m_imu.header.frame_id = self.ship_frame
+        self.m_wrench.header.frame_id = self.crane_frame
+        # A simulated MRU: no covariance known (all zeros, sensor_msgs/Imu).
+        self.m_clock = ClockMsg()
+
+    def _publish_sample(self, sample) -> None:
+        """Fill and publish the streams of one sample; a stream nobody subscribes to is skipped (streams
+        are volatile: nobody would ever get those messages)."""
+        stamp = s_to_stamp(self.epoch_s + sample.time_s)
+        o = sample.outputs.tolist()
+        want_pose = self.pub_pose.get_subscription_count() > 0
+        want_twist = self.pub_twist.get_subscription_count() > 0
+        want_imu = self.pub_imu.get_subscription_count() > 0
+        if want_pose or want_twist or want_imu:
+            kin = ship_kinematics(sample)
+            if want_pose:
+                pose = self.m_pose
+                pose.header.stamp = stamp
+                p, q = pose.pose.position, pose.pose.orientation
+                p.x, p.y, p.z = kin.position_world_m
+                q.x, q.y, q.z, q.w = kin.orientation_xyzw
+                self.pub_pose.publish(pose)
+            if want_twist:
+                twist = self.m_twist
+                twist.header.stamp = stamp
+                lin, ang = twist.twist.linear, twist.twist.angular
+                lin.x, lin.y, lin.z = kin.velocity_body_m_s
+                ang.x, ang.y, ang.z = kin.angular_velocity_body_rad_s
+                self.pub_twist.publish(twist)
+            if want_imu:
+                imu = self.m_imu
+                imu.header.stamp = stamp
+                iq, iw, ia = imu.orientation, imu.angular_velocity, imu.linear_acceleration
+                iq.x, iq.y, iq.z, iq.w = kin.orientation_xyzw
+                iw.x, iw.y, iw.z = kin.angular_velocity_body_rad_s
+                ia.x, ia.y, ia.z = kin.specific_force_body_m_s2
+                self.pub_imu.publish(imu)
+
+        want_load = self.pub_load.get_subscription_count() > 0
+        want_point = self.pub_point.get_subscription_count() > 0
+        if want_load or want_point:
+            position, velocity = load_world(sample)
+            if want_load:
+                load = self.m_load
+                load.header.stamp = stamp
+                load.position_world_m = position
+                load.velocity_world_m_s = velocity
+                load.position_ship_m = o[O_LOAD_SHIP : O_LOAD_SHIP + 3]
+                load.velocity_relative_ship_m_s = o[O_LOAD_V_REL : O_LOAD_V_REL + 3]
+                load.alpha_rad, load.beta_rad = o[O_ALPHA], o[O_BETA]
+                load.rope_tension_n = o[O_TENSION]
+                self.pub_load.publish(load)
+            if want_point:
+                point = self.m_point
+                point.header.stamp = stamp
+                point.point.x, point.point.y, point.point.z = position.tolist()
+                self.pub_point.publish(point)
+
+        if self.pub_wrench.get_subscription_count() > 0:
+            wrench = self.m_wrench
+            wrench.header.stamp = stamp
+            f, t = wrench.wrench.force, wrench.wrench.torque
+            f.x, f.y, f.z = o[O_ROPE_FORCE : O_ROPE_FORCE + 3]
+            t.x, t.y, t.z = o[O_MOMENT : O_MOMENT + 3]
+            self.pub_wrench.publish(wrench)
+        self.published += 1
+
+    def _publish_sea_state(self) -> None:
+        sea = self.live.sea
+        value = SeaStateValue(
+            sea.hs_m, sea.tp_s, sea.direction_from_rad, sea.spreading_exponent, sea.jonswap_gamma
+        )
+        self.pub_sea.publish(
+            sea_state_msg(value, self.epoch_s + self.live.time_s, self.world_frame, "simulator")
+        )
+
+    def _publish_lift_config(self) -> None:
+        lift = self.live.lift
+        msg = LiftConfig()
+        msg.header.stamp = s_to_stamp(self.epoch_s + self.live.time_s)
+        msg.header.frame_id = self.ship_frame
+        msg.crane_tip_ship_m = [float(v) for v in lift.crane_tip_ship_m]
+        msg.rope_length_m = float(lift.rope_length_m)
+        msg.load_mass_kg = float(lift.load_mass_kg)
+        self.pub_lift.publish(msg)
+
+    # -------------------------------------------------------------------------------------- stepping
+
+    def _run(self) -> None:
+        """The simulation loop (its own thread): step and publish each output period when it is due on the
+        wall clock (scaled by time_scale), sleep in between.  Running outside the executor keeps rclpy's
+        per-wake-up cost (about 1 ms) out of every sample; parameter callbacks take ``self.lock``."""
+        try:
+            while not self.stop_event.is_set():
+                with self.lock:
+                    wait_s = self._advance()
+                if wait_s is None:
+                    self.done_guard.trigger()  # the executor completes ``finished``
+                    return
+                self.stop_event.wait(wait_s)
+        except Exception as exc:
+            if self.stop_event.is_set() or not self.context.ok():
+                return  # shutting down (Ctrl-C, SIGTERM): publishing may fail now, that is fine
+            # A bug: say so, and end the node instead of hanging.
+            self.get_logger().fatal(f"simulation loop failed: {type(exc).__name__}: {exc}")
+            self.loop_error = exc
+            self.done_guard.trigger()
+
+    def _advance(self) -> float | None:
+        """Publish every sample that is due; returns how long to sleep [s], or None at the end."""
+        now = time.monotonic()
+        if self.waiting:
+            if (
+                self.pub_clock is None
+                or self.pub_clock.get_subscription_count() >= self.wait_for_clock_subscribers
+            ):
+                self.waiting = False
+                self.wall_anchor = now
+                self.get_logger().info("starting the simulated clock")
+            else:
+                self.m_clock.clock = s_to_stamp(self.epoch_s)
+                self.pub_clock.publish(self.m_clock)
+                return 0.1
+        target = self.sim_anchor + (now - self.wall_anchor) * self.time_scale
+        end = self.duration_s if self.duration_s > 0 else math.inf
+        stepped = False
+        while self.live.time_s <= target and self.live.time_s <= end:
+            if self.live.time_s >= self.next_scenario_s:
+                self._follow_scenario()
+                self._publish_sea_state()
+            sample = self.live.step()
+            self._publish_sample(sample)
+            stepped = True
+            if sample.diverged:
+                self.last_divergence = f"t = {sample.time_s:.1f} s: {sample.diverged}"
+                self.get_logger().error(
+                    f"divergence {self.live.divergences} ({self.last_divergence}); re-initialised at the "
+                    "static equilibrium",
+                    throttle_duration_sec=1.0,
+                )
+            if time.monotonic() - now > MAX_LAG_S:
+                break
+        if stepped and self.pub_clock is not None:
+            self.m_clock.clock = s_to_stamp(self.epoch_s + self.live.time_s - self.output_period_s)
+            self.pub_clock.publish(self.m_clock)
+        if self.live.time_s > end:
+            self.get_logger().info(f"simulated {self.duration_s:g} s: done")
+            return None
+        later = time.monotonic()
+        lag_s = (
+            self.sim_anchor + (later - self.wall_anchor) * self.time_scale - self.live.time_s
+        ) / self.time_scale
+        if lag_s > MAX_LAG_S:  # cannot keep up: drop the backlog (simulated time slips)
+            self.overruns += 1
+            self.wall_anchor, self.sim_anchor = later, self.live.time_s
+            return 0.0
+        due = self.wall_anchor + (self.live.time_s - self.sim_anchor) / self.time_scale
+        return max(due - later, MIN_SLEEP_S if self.time_scale > 1.0 else 0.0)
+
+    def _on_done(self) -> None:
+        """Executor thread: the loop ended (end of duration_s, or a failure)."""
+        if self.finished is not None and not self.finished.done():
+            self._publish_diagnostics()
+            self.finished.set_result(1 if self.loop_error else 0)
+
+    def close(self) -> None:
+        """Stop the simulation loop (run_node calls this before destroying the node)."""
+        self.stop_event.set()
+        if self.loop.is_alive():
+            self.loop.join(timeout=5.0)
+
+    def _publish_diagnostics(self) -> None:
+        now, cpu = time.monotonic(), time.process_time()
+        wall0, sim0, cpu0 = self._diag_prev
+        if now - wall0 > 0.2:
+            self.rtf = (self.live.time_s - sim0) / (now - wall0)
+            self.cpu_fraction = (cpu - cpu0) / (now - wall0)
+            self._diag_prev = (now, self.live.time_s, cpu)
+        sea = self.live.sea
+        values = {
+            "sim_time_s": self.live.time_s,
+            "time_scale": self.time_scale,
+            "real_time_factor": self.rtf,
+            "cpu_fraction_of_a_core": self.cpu_fraction,
+            "overruns": self.overruns,
+            "divergences": self.live.divergences,
+            "last_divergence": self.last_divergence or "none",
+            "samples_published": self.published,
+            "blending": "yes" if self.live.blending else "no",
+            "hs_m": sea.hs_m,
+            "tp_s": sea.tp_s,
+            "wave_direction_from_deg": math.degrees(sea.direction_from_rad),
+            "ship_yaw_deg": math.degrees(self.live.ship_yaw_rad),
+            "rope_length_m": self.live.lift.rope_length_m,
+        }
+        if self.waiting:
+            level, message = WARN, f"waiting for {self.wait_for_clock_subscribers} /clock subscriber(s)"
+        elif self.live.divergences:
+            level, message = ERROR, f"{self.live.divergences} divergence(s), last at {self.last_divergence}"
+        elif self.overruns:
+            level, message = (
+                WARN,
+                f"{self.overruns} overrun(s): real-time factor {self.rtf:.3g} of {self.time_scale:g}",
+            )
+        else:
+            level, message = OK, f"running at {self.rtf:.3g}x real time"
+        self.pub_diag.publish(diagnostic_array(self, [diagnostic_status(self, level, message, values)]))
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(Simulator, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
