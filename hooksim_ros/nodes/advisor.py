@@ -73,6 +73,7 @@ from hooksim_ros.common import (
 )
 
 CASE_STUDY_TABLE = "case_study_capability.json"
+POSE_WAIT_S = 2.0  # how long an estimate's advice waits for the poses of its heading window [s, wall]
 DEFAULT_TABLE_FUNCTION = "hooksim_core.analyses.studies:capability_table"
 
 
@@ -192,6 +193,8 @@ class CapabilityAdvisor(Node):
         self.workers: list[subprocess.Popen] = []  # table computations (hooksim_ros.nodes.table_worker)
         self.current_config: dict | None = None  # from lift/config; None before the first
         self.estimate: SeaStateEstimate | None = None
+        self.estimate_received_s = -math.inf  # time.monotonic() at the estimate's arrival [s]
+        self.advice_deferred = False  # an estimate's advice waits for the poses of its heading window
         # poses are kept for as long as an estimate can be used
         self.heading = MeanHeading(window_s=window, keep_s=window + self.settings.stale_after_s)
         self.status = UNKNOWN
@@ -217,6 +220,7 @@ class CapabilityAdvisor(Node):
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(period, self._publish_advice, clock=wall)
         self.create_timer(1.0, self._publish_diagnostics, clock=wall)
+        self.create_timer(POSE_WAIT_S / 20.0, self._publish_deferred_advice, clock=wall)
         self._publish_advice()
 
     # ------------------------------------------------------------------------------------ parameters
@@ -245,11 +249,28 @@ class CapabilityAdvisor(Node):
             direction_from_rad=msg.mean_direction_from_rad,
             stamp_s=stamp_to_s(msg.header.stamp),
         )
+        self.estimate_received_s = time.monotonic()
         self._publish_advice()
 
     def _on_pose(self, msg: PoseStamped) -> None:
         q = msg.pose.orientation
         self.heading.add(stamp_to_s(msg.header.stamp), yaw_from_quaternion(q.x, q.y, q.z, q.w))
+        if self.advice_deferred and not self._heading_window_incomplete():
+            self._publish_advice()
+
+    def _publish_deferred_advice(self) -> None:
+        if self.advice_deferred:
+            self._publish_advice()
+
+    def _heading_window_incomplete(self) -> bool:
+        """No pose stamped at or after the estimate has come yet, and the estimate is less than
+        ``POSE_WAIT_S`` (wall) old: the poses of its heading window may still be on their way (a replayed
+        log delivers the two topics in bursts, in no fixed order)."""
+        return (
+            self.estimate is not None
+            and self.heading.newest_s < self.estimate.stamp_s
+            and time.monotonic() - self.estimate_received_s < POSE_WAIT_S
+        )
 
     def _on_lift_config(self, msg: LiftConfig) -> None:
         config = lift_config(msg.crane_tip_ship_m, msg.rope_length_m, msg.load_mass_kg)
@@ -375,6 +396,11 @@ class CapabilityAdvisor(Node):
         )
 
     def _publish_advice(self) -> None:
+        # The advice on an estimate waits for the poses of its heading window, so that it is a function of the
+        # stamps alone (a replay gives the recorded advice).
+        self.advice_deferred = self._heading_window_incomplete()
+        if self.advice_deferred:
+            return
         start = time.perf_counter()
         prepared, problem = self._table()
         clock = self.get_clock()
