@@ -114,8 +114,8 @@ def wait_for(process: subprocess.Popen[str], text: str, timeout_s: float) -> lis
 
 
 def one_run(rate: float, seconds: float, workdir: Path) -> dict:
+    from hooksim_ros.bag.reader import open_bag
     from hooksim_ros.bag.recorder import start_recorder_process, stop_recorder_process
-    from hooksim_ros.bag.tools import open_bag
 
     out = workdir / f"bench_{int(rate)}.mcap"
     out.unlink(missing_ok=True)

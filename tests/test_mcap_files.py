@@ -17,7 +17,10 @@ import yaml
 from ros_helpers import REPO_ROOT, child_env, ros2msg_schema
 
 from hooksim_core.cli import main as hooksim_main
-from hooksim_ros.bag.tools import BagError, BagWriter, open_bag, repair, scan
+from hooksim_ros.bag.layout import BagError
+from hooksim_ros.bag.reader import open_bag, scan
+from hooksim_ros.bag.repair import repair
+from hooksim_ros.bag.writer import BagWriter
 
 START_NS = 1_765_680_000_000_000_000  # Dec 2025, on the wall clock
 N = 21  # messages per topic, 0.1 s apart: 2.0 s

@@ -230,7 +230,7 @@ def _synthetic_bag(path: Path, topics: dict[str, tuple[str, list[tuple[int, Any]
     from rclpy.serialization import serialize_message
 
     from hooksim_ros.bag.schema import ros2msg_definition
-    from hooksim_ros.bag.tools import BagWriter
+    from hooksim_ros.bag.writer import BagWriter
 
     with BagWriter(path) as writer:
         for topic, (type_name, items) in topics.items():

@@ -28,16 +28,11 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from hooksim_core.errors import HooksimError
+from hooksim_ros.bag.layout import NS_PER_S
+from hooksim_ros.bag.qos import INFINITE_DURATION_NS, duration_from_yaml
+from hooksim_ros.bag.reader import BagFile, BagMessage, open_bag
 from hooksim_ros.bag.recorder import CLOCK_TOPIC, normalize_topic
 from hooksim_ros.bag.schema import MessageTypeError, import_message_class
-from hooksim_ros.bag.tools import (
-    INFINITE_DURATION_NS,
-    NS_PER_S,
-    BagFile,
-    BagMessage,
-    duration_from_yaml,
-    open_bag,
-)
 
 DEFAULT_QOS_DEPTH = 100
 _COMPATIBILITY_KEYS = ("reliability", "durability", "deadline", "liveliness", "liveliness_lease_duration")

@@ -42,6 +42,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProf
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from hooksim_core.errors import HooksimError
+from hooksim_ros.bag.layout import DEFAULT_CHUNK_SIZE, NS_PER_S
+from hooksim_ros.bag.qos import duration_to_yaml
 from hooksim_ros.bag.schema import (
     MessageTypeError,
     header_is_first_field,
@@ -49,7 +51,7 @@ from hooksim_ros.bag.schema import (
     installed_type_hash,
     ros2msg_definition,
 )
-from hooksim_ros.bag.tools import DEFAULT_CHUNK_SIZE, NS_PER_S, BagWriter, duration_to_yaml
+from hooksim_ros.bag.writer import BagWriter
 
 TIME_SOURCES = ("auto", "wall", "sim")
 CLOCK_TOPIC = "/clock"

@@ -76,7 +76,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag.tools import bag_info, format_info
+    from hooksim_ros.bag.info import bag_info, format_info
 
     info = bag_info(args.file)
     if args.json:
@@ -87,7 +87,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag.tools import export_csv
+    from hooksim_ros.bag.export import export_csv
 
     result = export_csv(args.file, args.topic, args.csv, max_array=args.max_array)
     if args.json:
@@ -101,7 +101,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_repair(args: argparse.Namespace) -> int:
-    from hooksim_ros.bag.tools import repair
+    from hooksim_ros.bag.repair import repair
 
     result = repair(args.file, args.out, force=args.force)
     if args.json:
