@@ -16,6 +16,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 from importlib.metadata import entry_points
+from typing import TextIO
 
 from hooksim_core import __version__
 from hooksim_core.errors import HooksimError
@@ -90,7 +91,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: TextIO | None = None,
+    line: str | None = None,
+) -> None:
     """Warnings as one line for the user (the source line is for developers)."""
     print(f"hooksim: warning: {message}", file=sys.stderr if file is None else file)
 

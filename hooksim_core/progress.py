@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
+from typing import TextIO
 
 
 class ProgressBar:
@@ -13,7 +14,9 @@ class ProgressBar:
     shown during the first ``delay_s`` seconds: short jobs stay quiet.
     """
 
-    def __init__(self, label: str, enabled: bool = True, stream=None, delay_s: float = 2.0) -> None:
+    def __init__(
+        self, label: str, enabled: bool = True, stream: TextIO | None = None, delay_s: float = 2.0
+    ) -> None:
         self.delay_s = delay_s
         self._shown = False
         self.label = label
