@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from hooksim_core.analyses.capability_search import velocity_rms
-from hooksim_core.analyses.studies import DEFAULT_GAMMA, DEFAULT_SPREADING_S, default_response
+from hooksim_core.analyses.studies import ANALYSIS_GAMMA, ANALYSIS_SPREADING_EXPONENT, default_response
 from hooksim_core.io.toml import case_study_lift, case_study_vessel
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import BatchState, build_model, integrate
@@ -128,7 +128,7 @@ def main() -> None:
     vessel, lift = case_study_vessel(), case_study_lift()
     model = build_model(vessel, lift)
     response = default_response(vessel)
-    sea = SeaState(2.0, 9.5, math.radians(90), DEFAULT_SPREADING_S, DEFAULT_GAMMA)
+    sea = SeaState(2.0, 9.5, math.radians(90), ANALYSIS_SPREADING_EXPONENT, ANALYSIS_GAMMA)
     results = {"duration_s": args.duration, "tolerance": TOLERANCE}
     # Minimal coordinates: inputs on the stage grid of each step.
     rms = {}

@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from hooksim_core.analyses.capability_table import CapabilityTable
+from hooksim_core.model.description import LiftConfig
 
 
 def capability_table(vessel, lift, progress=None) -> CapabilityTable:
@@ -22,10 +23,6 @@ def capability_table(vessel, lift, progress=None) -> CapabilityTable:
         limiting_hs_m=np.full((2, 2, 4), 2.5),
         vessel=vessel.name,
         lift=lift.name,
-        lift_config={
-            "crane_tip_ship_m": [float(v) for v in lift.crane_tip_ship_m],
-            "rope_length_m": float(lift.rope_length_m),
-            "load_mass_kg": float(lift.load_mass_kg),
-        },
+        lift_config=LiftConfig.of(lift),
         provenance={"made_by": "tests/advisor_fake_table.py"},
     )

@@ -11,18 +11,18 @@ import pytest
 
 from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
 from hooksim_core.errors import InputError
+from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import (
     GO,
     NO_GO,
     UNKNOWN,
     AdvisorSettings,
-    SeaStateEstimate,
     advise,
     limits_over_angles,
     prepare_table,
-    same_lift_config,
 )
 from hooksim_core.waves.headings import encounter_angle_rad
+from hooksim_core.waves.sea_state import EarthSeaState
 
 # The advisor's default table (the path hooksim_ros.nodes.advisor uses, without importing rclpy here).
 CASE_STUDY_TABLE = str(resources.files("hooksim_ros") / "data" / "case_study_capability.json")
@@ -64,8 +64,8 @@ def make_table() -> CapabilityTable:
 PREPARED = prepare_table(make_table())
 
 
-def estimate(hs: float = 1.0, tp: float = 8.0, mu_deg: int = 90, age_s: float = 10.0) -> SeaStateEstimate:
-    return SeaStateEstimate(hs, tp, D(FROM_FOR_MU[mu_deg]), NOW - age_s)
+def estimate(hs: float = 1.0, tp: float = 8.0, mu_deg: int = 90, age_s: float = 10.0) -> EarthSeaState:
+    return EarthSeaState(hs, tp, D(FROM_FOR_MU[mu_deg]), stamp_s=NOW - age_s)
 
 
 # (id, estimate, previous status, settings, expected status, governing criterion, words in the reason)
@@ -206,7 +206,7 @@ def test_the_shipped_case_study_table_is_computed_and_beam_seas_govern() -> None
     table = read_capability_table(CASE_STUDY_TABLE)
     assert table.provenance["command"] == "hooksim capability" and "placeholder" not in table.provenance
     assert table.provenance["seeds"] == 5 and table.provenance["duration_s"] == 10_000.0
-    assert table.lift_config["rope_length_m"] == 31.0
+    assert table.lift_config is not None and table.lift_config.rope_length_m == 31.0
     mu = np.degrees(table.encounter_angle_rad)
     beam, head = list(mu).index(90.0), list(mu).index(180.0)
     for limits in table.limiting_hs_m:  # per criterion (Tp, mu)
@@ -233,14 +233,20 @@ def test_settings_are_validated(bad) -> None:
         AdvisorSettings(**bad)
 
 
-def test_lift_config_comparison() -> None:
-    a = {"crane_tip_ship_m": [-46.0, 1.0, 50.1], "rope_length_m": 31.0, "load_mass_kg": 85_000.0}
-    assert same_lift_config(a, dict(a))
-    assert same_lift_config(a, {**a, "rope_length_m": 31.04})
-    assert not same_lift_config(a, {**a, "rope_length_m": 25.0})
-    assert not same_lift_config(a, {**a, "crane_tip_ship_m": [-46.0, 1.0, 45.0]})
-    assert not same_lift_config(a, {**a, "load_mass_kg": 90_000.0})
-    assert not same_lift_config(a, {})
+def test_lift_config_comparison_and_description() -> None:
+    a = LiftConfig((-46.0, 1.0, 50.1), 31.0, 85_000.0)
+    assert a.same_as(replace(a))
+    assert a.same_as(replace(a, rope_length_m=31.04))
+    assert not a.same_as(replace(a, rope_length_m=25.0))
+    assert not a.same_as(replace(a, crane_tip_ship_m=(-46.0, 1.0, 45.0)))
+    assert not a.same_as(replace(a, load_mass_kg=90_000.0))
+    assert a.describe() == "tip (-46.0, 1.0, 50.1) m, rope 31.0 m, load 85.0 t"
+    assert a.valid and not replace(a, rope_length_m=0.0).valid and not replace(a, load_mass_kg=math.nan).valid
+    assert LiftConfig.from_dict(a.to_dict()) == a
+    with pytest.raises(InputError, match="a lift configuration must be"):
+        LiftConfig.from_dict({"rope_length_m": 31.0, "load_mass_kg": 1.0})
+    with pytest.raises(InputError, match="a lift configuration must be"):
+        LiftConfig.from_dict({**a.to_dict(), "crane_tip_ship_m": [1.0, 2.0]})
 
 
 def test_advice_is_a_value() -> None:

@@ -126,4 +126,4 @@ def test_onboard_capability_table_for_the_advisor(case):
     table = capability_table(vessel, lift, n_seeds=1, duration_s=200.0)
     assert table.limiting_hs_m.shape == (2, len(ONBOARD_PEAK_PERIODS_S), len(ONBOARD_ENCOUNTER_ANGLES_DEG))
     assert table.hs_limits(9.0, math.radians(90)) is not None
-    assert table.lift_config["rope_length_m"] == lift.rope_length_m
+    assert table.lift_config.rope_length_m == lift.rope_length_m

@@ -2,6 +2,7 @@
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from hooksim_core.analyses.capability_table import (
     write_capability_table,
 )
 from hooksim_core.errors import InputError
+from hooksim_core.model.description import LiftConfig
 
 
 def small_table() -> CapabilityTable:
@@ -32,7 +34,7 @@ def small_table() -> CapabilityTable:
         notes=tuple(tuple(tuple(row) for row in c) for c in notes),
         vessel="test vessel",
         lift="test lift",
-        lift_config={"crane_tip_ship_m": [-46.0, 1.0, 50.1], "rope_length_m": 31.0, "load_mass_kg": 85000.0},
+        lift_config=LiftConfig((-46.0, 1.0, 50.1), 31.0, 85000.0),
         provenance={"command": "test"},
     )
 
@@ -50,7 +52,18 @@ def test_round_trip(tmp_path):
         back.limiting_hs_m[~np.isnan(back.limiting_hs_m)], table.limiting_hs_m[~np.isnan(table.limiting_hs_m)]
     )
     assert back.notes[1][2][3] == "limit below 0.1 m"
-    assert json.loads(path.read_text())["format"] == "hooksim-capability/1"
+    assert back.lift_config == table.lift_config
+    data = json.loads(path.read_text())
+    assert data["format"] == "hooksim-capability/1"
+    assert data["lift_config"] == {
+        "crane_tip_ship_m": [-46.0, 1.0, 50.1],
+        "rope_length_m": 31.0,
+        "load_mass_kg": 85000.0,
+    }
+    # A table without a lift configuration holds for any lift: written as {}, read as None.
+    write_capability_table(replace(table, lift_config=None), path)
+    assert json.loads(path.read_text())["lift_config"] == {}
+    assert read_capability_table(path).lift_config is None
 
 
 def test_interpolation_in_period_and_periodic_angle():
@@ -85,6 +98,12 @@ def test_no_extrapolation_outside_the_periods():
             '{"format": "hooksim-capability/1", "criteria": [{"name": "relative", "limit_m_s": 0.2}], '
             '"peak_period_s": [7.0], "encounter_angle_deg": [0.0], "limiting_hs_m": [[[1.0, 2.0]]]}',
             r"expected \(1, 1, 1\)",
+        ),
+        (
+            '{"format": "hooksim-capability/1", "criteria": [{"name": "relative", "limit_m_s": 0.2}], '
+            '"peak_period_s": [7.0], "encounter_angle_deg": [0.0], "limiting_hs_m": [[[1.0]]], '
+            '"lift_config": {"rope_length_m": 31.0}}',
+            "a lift configuration must be",
         ),
     ],
 )

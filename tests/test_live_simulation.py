@@ -13,17 +13,16 @@ from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import BatchState, build_model, integrate
 from hooksim_core.model.linear import static_equilibrium
 from hooksim_core.onboard.live import (
-    LiveSea,
     LiveSimulation,
     attitude_matrix,
     load_world,
     quaternion_zyx,
-    seaway_sea_state,
     ship_kinematics,
 )
+from hooksim_core.waves.sea_state import EarthSeaState
 
 VESSEL, LIFT = case_study_vessel(), case_study_lift()
-SEA = LiveSea(hs_m=2.0, tp_s=9.0, direction_from_rad=-math.radians(75.0))
+SEA = EarthSeaState(hs_m=2.0, tp_s=9.0, direction_from_rad=-math.radians(75.0))
 
 
 @pytest.fixture(scope="module")
@@ -65,9 +64,11 @@ def test_output_period_sets_the_step(response) -> None:
 
 def test_sea_state_change_blends_without_a_jump(response) -> None:
     """Hs 1 -> 3 m: the load position changes per sample by no more than the motion itself does."""
-    sim = live(response, sea=LiveSea(1.0, 8.0, -math.radians(75)), output_period_s=0.05, blend_time_s=30.0)
+    sim = live(
+        response, sea=EarthSeaState(1.0, 8.0, -math.radians(75)), output_period_s=0.05, blend_time_s=30.0
+    )
     before = np.array([load_world(sim.step())[0] for _ in range(1200)])
-    sim.set_sea(LiveSea(3.0, 10.0, -math.radians(60)))
+    sim.set_sea(EarthSeaState(3.0, 10.0, -math.radians(60)))
     during = np.array([load_world(sim.step())[0] for _ in range(600)])
     assert not sim.blending
     after = np.array([load_world(sim.step())[0] for _ in range(1200)])
@@ -92,7 +93,7 @@ def test_heading_change_turns_smoothly(response) -> None:
 
 
 def test_calm_water_holds_the_static_equilibrium(response) -> None:
-    sim = live(response, sea=LiveSea(0.0, 8.0, 0.0))
+    sim = live(response, sea=EarthSeaState(0.0, 8.0, 0.0))
     sample = [sim.step() for _ in range(20)][-1]
     kin = ship_kinematics(sample)
     # The load hangs 1 m to port: the ship heels to port (phi < 0) and the accelerometer at the CG sees
@@ -110,8 +111,8 @@ def test_calm_water_holds_the_static_equilibrium(response) -> None:
 
 
 def test_world_frame_is_the_earth_frame_turned_by_the_heading(response) -> None:
-    east = live(response, sea=LiveSea(0.0, 8.0, 0.0), ship_yaw_rad=0.0).step()
-    north = live(response, sea=LiveSea(0.0, 8.0, 0.0), ship_yaw_rad=math.pi / 2).step()
+    east = live(response, sea=EarthSeaState(0.0, 8.0, 0.0), ship_yaw_rad=0.0).step()
+    north = live(response, sea=EarthSeaState(0.0, 8.0, 0.0), ship_yaw_rad=math.pi / 2).step()
     pe, pn = load_world(east)[0], load_world(north)[0]
     # The crane is aft (x = -46 m): heading North puts the load south of the CG.
     assert pe[0] == pytest.approx(-46.0, abs=0.5) and pn[1] == pytest.approx(-46.0, abs=0.5)
@@ -145,15 +146,10 @@ def test_divergence_is_reported_and_the_state_reinitialised(response) -> None:
 def test_invalid_sea_states_are_refused(response) -> None:
     sim = live(response)
     with pytest.raises(InputError, match="steep"):
-        sim.set_sea(LiveSea(10.0, 3.0, 0.0))
+        sim.set_sea(EarthSeaState(10.0, 3.0, 0.0))
     with pytest.raises(InputError):
-        sim.set_sea(LiveSea(-1.0, 8.0, 0.0))
+        sim.set_sea(EarthSeaState(-1.0, 8.0, 0.0))
     assert sim.sea == SEA and not sim.blending
-    assert seaway_sea_state(LiveSea(0.0, 8.0, 0.0), 0.0) is None
-    # Waves from the South on a ship heading East: beam seas from starboard.
-    assert seaway_sea_state(LiveSea(1.0, 8.0, -math.pi / 2), 0.0).mean_direction_rad == pytest.approx(
-        math.pi / 2
-    )
 
 
 def test_lookahead_synthesis_gives_the_same_run(response) -> None:
@@ -163,7 +159,7 @@ def test_lookahead_synthesis_gives_the_same_run(response) -> None:
     for lookahead in (1, 25):
         sim = live(response, output_period_s=0.05, lookahead=lookahead, blend_time_s=5.0)
         samples = [sim.step() for _ in range(60)]
-        sim.set_sea(LiveSea(2.5, 9.5, -1.0))
+        sim.set_sea(EarthSeaState(2.5, 9.5, -1.0))
         samples += [sim.step() for _ in range(140)]
         runs.append(np.array([s.outputs for s in samples]))
     np.testing.assert_allclose(runs[1], runs[0], rtol=1e-12, atol=1e-12)

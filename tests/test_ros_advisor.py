@@ -13,9 +13,10 @@ import pytest
 from ros_helpers import node_child, ros_node, set_parameters
 
 from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
+from hooksim_core.model.description import LiftConfig
 
 ADVISOR = "hooksim_ros.nodes.advisor"
-LIFT = {"crane_tip_ship_m": [-46.0, 1.0, 50.1], "rope_length_m": 31.0, "load_mass_kg": 85_000.0}
+LIFT = LiftConfig((-46.0, 1.0, 50.1), 31.0, 85_000.0)
 # Ship heading East (yaw 0): waves from the South (-90 deg ENU) are beam seas from starboard (mu 90 deg).
 FROM_SOUTH = -math.pi / 2
 
@@ -87,9 +88,9 @@ def lift_config(rope_length_m: float) -> Any:
     LiftConfig = messages()[1]
     msg = LiftConfig()
     msg.header.frame_id = "base_link"
-    msg.crane_tip_ship_m = LIFT["crane_tip_ship_m"]
+    msg.crane_tip_ship_m = list(LIFT.crane_tip_ship_m)
     msg.rope_length_m = rope_length_m
-    msg.load_mass_kg = LIFT["load_mass_kg"]
+    msg.load_mass_kg = LIFT.load_mass_kg
     return msg
 
 

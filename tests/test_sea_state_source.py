@@ -11,12 +11,12 @@ from hooksim_core.errors import InputError
 from hooksim_core.onboard.sea_state_source import (
     DelayLine,
     RadarModel,
-    SeaStateValue,
     demo_scenario,
     load_scenario,
     parse_scenario,
     read_scenario,
 )
+from hooksim_core.waves.sea_state import EarthSeaState
 
 
 def test_demo_scenario_builds_up_over_two_hours() -> None:
@@ -38,7 +38,7 @@ def test_scenario_file_and_direction_along_the_shorter_arc(tmp_path) -> None:
     mid = s.at(50.0)
     assert mid.hs_m == pytest.approx(1.5) and mid.tp_s == pytest.approx(8.5)
     assert abs(mid.direction_from_rad) == pytest.approx(math.pi)  # through 180, not through 0
-    assert mid.spreading_exponent == 10.0 and mid.jonswap_gamma == 3.3
+    assert mid.spreading_exponent == 10.0 and mid.gamma == 3.3
 
 
 @pytest.mark.parametrize(
@@ -71,7 +71,7 @@ def test_missing_file(tmp_path) -> None:
 
 
 def test_radar_noise_bias_and_dropouts() -> None:
-    true = SeaStateValue(2.0, 9.0, -1.0)
+    true = EarthSeaState(2.0, 9.0, -1.0)
     assert RadarModel().measure(true, np.random.default_rng(0)) == true
     model = RadarModel(hs_noise_fraction=0.05, hs_bias_m=0.1, tp_bias_s=-0.5, dropout_probability=0.25)
     rng = np.random.default_rng(1)

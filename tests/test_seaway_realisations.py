@@ -104,8 +104,8 @@ def test_different_seeds_and_realisations_are_uncorrelated(response, beam_sea):
 def test_directions_follow_the_spreading(beam_sea):
     grid = TimeGrid.for_duration(THREE_HOURS_S, 0.2)
     c = batch_components(beam_sea, 9, 0, grid)
-    delta = c.direction_rad - beam_sea.mean_direction_rad
-    s = beam_sea.spreading_s
+    delta = c.direction_rad - beam_sea.encounter_angle_rad
+    s = beam_sea.spreading_exponent
     assert np.mean(np.cos(delta)) == pytest.approx(s / (s + 1), abs=0.01)  # first moment of cos-2s
     long = batch_components(SeaState(2.0, 9.0, 0.3, None, gamma=3.3), 9, 0, grid)
     assert np.all(long.direction_rad == 0.3)

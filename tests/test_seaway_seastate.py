@@ -1,4 +1,5 @@
-"""SeaState validation: every bad value is refused with its value and the allowed range."""
+"""SeaState validation: every bad value is refused with its value and the allowed range; the earth-frame
+EarthSeaState and its ship-frame SeaState."""
 
 import math
 
@@ -6,6 +7,7 @@ import numpy as np
 import pytest
 
 from hooksim_core.errors import InputError
+from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_core.waves.seaway import SeaState, TimeGrid
 from hooksim_core.waves.spectra import SpectrumTable, jonswap_spectrum, period_from_tp
 
@@ -25,9 +27,9 @@ from hooksim_core.waves.spectra import SpectrumTable, jonswap_spectrum, period_f
             {"hs_m": 10.0, "tp_s": 5.0},
             r"too steep: Hs = 10 m with Tp = 5 s gives Hs / lambda_p = 0.256 .* <= 1/7",
         ),
-        ({"spreading_s": -1.0}, r"spreading exponent s = -1.0 is out of range: must be >= 0"),
-        ({"spreading_s": math.nan}, r"spreading exponent s = nan is out of range"),
-        ({"mean_direction_rad": math.nan}, r"mean wave direction .* = nan rad is not finite"),
+        ({"spreading_exponent": -1.0}, r"spreading exponent s = -1.0 is out of range: must be >= 0"),
+        ({"spreading_exponent": math.nan}, r"spreading exponent s = nan is out of range"),
+        ({"encounter_angle_rad": math.nan}, r"mean wave direction .* = nan rad is not finite"),
         ({"gamma": 0.5}, r"JONSWAP gamma must be in \[1, 10\] \[-\], got 0.5"),
         ({"gamma": math.nan}, r"JONSWAP gamma = nan - is not finite"),
         (
@@ -39,7 +41,7 @@ from hooksim_core.waves.spectra import SpectrumTable, jonswap_spectrum, period_f
     ],
 )
 def test_bad_sea_states_are_refused_with_value_and_range(kwargs, message):
-    base = {"hs_m": 2.0, "tp_s": 9.0, "mean_direction_rad": 0.5, "spreading_s": 10.0}
+    base = {"hs_m": 2.0, "tp_s": 9.0, "encounter_angle_rad": 0.5, "spreading_exponent": 10.0}
     with pytest.raises(InputError, match=message):
         SeaState(**(base | kwargs))
 
@@ -55,7 +57,7 @@ def test_steepness_limit_is_at_one_seventh():
 def test_long_crested_forms_and_defaults():
     for spreading in (None, math.inf):
         sea = SeaState(2.0, 9.0, 1.0, spreading)
-        assert sea.long_crested and sea.spreading_s is None
+        assert sea.long_crested and sea.spreading_exponent is None
     sea = SeaState(2.0, 9.0, 1.0, 0.0)  # cos-2s with s = 0: isotropic, allowed
     assert not sea.long_crested
     assert SeaState(2.0, 9.0, 0.0, 5.0).gamma_used == 1.0  # Tp/sqrt(Hs) = 6.4 >= 5
@@ -91,3 +93,26 @@ def test_time_grid_rule():
     assert grid.d_omega_rad_s == pytest.approx(2 * math.pi / grid.period_s)
     with pytest.raises(InputError, match="must both be > 0"):
         TimeGrid.for_duration(-1.0, 0.2)
+
+
+def test_earth_sea_state_in_the_ship_frame():
+    """Calm water is None; the direction FROM (ENU) becomes an encounter angle; the message's spreading
+    convention (0 or >= 1000: long-crested); invalid values are InputErrors."""
+    assert EarthSeaState(0.0, 8.0, 0.0).ship_frame(0.0) is None
+    # Waves from the South on a ship heading East: beam seas from starboard.
+    beam = EarthSeaState(1.0, 8.0, -math.pi / 2, spreading_exponent=12.5, gamma=2.0).ship_frame(0.0)
+    assert beam.encounter_angle_rad == pytest.approx(math.pi / 2)
+    assert (beam.hs_m, beam.tp_s, beam.spreading_exponent, beam.gamma) == (1.0, 8.0, 12.5, 2.0)
+    # The same waves on a ship heading North: following seas.
+    north = EarthSeaState(1.0, 8.0, -math.pi / 2).ship_frame(math.pi / 2)
+    assert north.encounter_angle_rad == pytest.approx(0.0)
+    for s in (0.0, 1000.0, 5000.0):
+        assert EarthSeaState(1.0, 8.0, 0.0, spreading_exponent=s).ship_frame(0.0).long_crested
+    with pytest.raises(InputError, match="must be finite"):
+        EarthSeaState(1.0, math.nan, 0.0).ship_frame(0.0)
+    with pytest.raises(InputError, match="must be finite"):
+        EarthSeaState(1.0, 8.0, 0.0).ship_frame(math.inf)
+    with pytest.raises(InputError, match=">= 0 m"):
+        EarthSeaState(-1.0, 8.0, 0.0).ship_frame(0.0)
+    with pytest.raises(InputError, match="steep"):
+        EarthSeaState(10.0, 3.0, 0.0).ship_frame(0.0)

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from hooksim_core.errors import InputError, read_text
+from hooksim_core.model.description import LiftConfig
 
 FORMAT = "hooksim-capability/1"
 
@@ -45,14 +46,14 @@ class CapabilityTable:
     peak_period_s : np.ndarray, shape (n_T,)
         Ascending peak periods Tp [s].
     encounter_angle_rad : np.ndarray, shape (n_mu,)
-        Ascending encounter angles in [0, 2 pi) [rad] (convention of DESIGN.md section 1).
+        Ascending encounter angles in [0, 2 pi) [rad] (convention of docs/conventions.md).
     limiting_hs_m : np.ndarray, shape (n_criteria, n_T, n_mu)
         Limiting Hs [m]; NaN where the search found none (see ``notes``).
     notes : tuple of tuple of tuple of str, shape (n_criteria, n_T, n_mu)
         "" or why a cell has no limit (empty tuple: no notes).
     vessel, lift : str
-    lift_config : dict
-        crane_tip_ship_m, rope_length_m, load_mass_kg of the lift the table was computed for.
+    lift_config : LiftConfig or None
+        The lift configuration the table was computed for; None: the table holds for any.
     provenance : dict
     """
 
@@ -63,7 +64,7 @@ class CapabilityTable:
     notes: tuple = ()
     vessel: str = ""
     lift: str = ""
-    lift_config: dict = field(default_factory=dict)
+    lift_config: LiftConfig | None = None
     provenance: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -122,7 +123,7 @@ class CapabilityTable:
             "format": FORMAT,
             "vessel": self.vessel,
             "lift": self.lift,
-            "lift_config": self.lift_config,
+            "lift_config": {} if self.lift_config is None else self.lift_config.to_dict(),
             "criteria": [{"name": n, "limit_m_s": lim} for n, lim in self.criteria],
             "peak_period_s": [float(t) for t in self.peak_period_s],
             "encounter_angle_deg": [math.degrees(float(m)) for m in self.encounter_angle_rad],
@@ -169,6 +170,8 @@ def read_capability_table(path: str | os.PathLike[str]) -> CapabilityTable:
     if np.any(limits[np.isfinite(limits)] < 0):
         raise InputError(f"{name}: limiting_hs_m must be >= 0 [m]")
     try:
+        config = data.get("lift_config") or None
+        lift_config = None if config is None else LiftConfig.from_dict(config)
         return CapabilityTable(
             criteria=criteria,
             peak_period_s=periods,
@@ -177,7 +180,7 @@ def read_capability_table(path: str | os.PathLike[str]) -> CapabilityTable:
             notes=notes,
             vessel=str(data.get("vessel", "")),
             lift=str(data.get("lift", "")),
-            lift_config=dict(data.get("lift_config", {})),
+            lift_config=lift_config,
             provenance=dict(data.get("provenance", {})),
         )
     except InputError as exc:

@@ -18,7 +18,7 @@ import numpy as np
 from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.analyses.results import static_bending_moment_upright_nm
-from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
+from hooksim_core.model.description import GRAVITY_M_S2, Lift, LiftConfig, Vessel
 from hooksim_core.model.dynamics import (
     DEFAULT_DT_S,
     N_INPUTS,
@@ -44,8 +44,9 @@ from hooksim_core.waves.synthesis import (
 )
 
 DEFAULT_SEED = 0
-DEFAULT_SPREADING_S = 5.0  # cos^2s((theta - mean) / 2) with s = 5: about the classic cos^2 spreading
-DEFAULT_GAMMA = 3.3  # fixed, so that a sea state scales exactly with Hs (no Tp / sqrt(Hs) rule)
+# The analyses' sea state (the onboard one differs: ``waves.sea_state.ONBOARD_SPREADING_EXPONENT``).
+ANALYSIS_SPREADING_EXPONENT = 5.0  # cos^2s((theta - mean) / 2), s = 5: about the classic cos^2 spreading
+ANALYSIS_GAMMA = 3.3  # fixed, so that a sea state scales exactly with Hs (no Tp / sqrt(Hs) rule)
 DEFAULT_WARMUP_S = 120.0  # integrated before the statistics start: the start-up transient from rest
 SYNTHESIS_BLOCK = 32  # realisations synthesised together (two of the kernel's 16-lane blocks)
 
@@ -221,8 +222,8 @@ def capability(
     dt_s: float = DEFAULT_DT_S,
     tol_m: float = 0.01,
     seed: int = DEFAULT_SEED,
-    spreading_s: float | None = DEFAULT_SPREADING_S,
-    gamma: float = DEFAULT_GAMMA,
+    spreading_exponent: float | None = ANALYSIS_SPREADING_EXPONENT,
+    gamma: float = ANALYSIS_GAMMA,
     warmup_s: float = DEFAULT_WARMUP_S,
     cells_per_group: int = 6,
     model: CoupledModel | None = None,
@@ -256,7 +257,7 @@ def capability(
         group = cells[g0 : g0 + cells_per_group]
         stacked = buffer[: len(group) * n_seeds]
         for i, (t, m) in enumerate(group):
-            sea = SeaState(1.0, float(periods[t]), float(angles[m]), spreading_s, gamma)
+            sea = SeaState(1.0, float(periods[t]), float(angles[m]), spreading_exponent, gamma)
             synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid)
             fft_channel_series(
                 response,
@@ -300,11 +301,7 @@ def capability(
         notes=tuple(tuple(tuple(str(x) for x in row) for row in c) for c in notes),
         vessel=vessel.name,
         lift=lift.name,
-        lift_config={
-            "crane_tip_ship_m": [float(x) for x in lift.crane_tip_ship_m],
-            "rope_length_m": lift.rope_length_m,
-            "load_mass_kg": lift.load_mass_kg,
-        },
+        lift_config=LiftConfig.of(lift),
         provenance={
             "response": response.source,
             "seeds": n_seeds,
@@ -312,7 +309,7 @@ def capability(
             "duration_s": duration_s,
             "warmup_s": warm_steps * dt_s,
             "dt_s": dt_s,
-            "spreading_s": spreading_s,
+            "spreading_s": spreading_exponent,  # the file format's key
             "gamma": gamma,
             "tol_m": tol_m,
         },
@@ -454,8 +451,8 @@ def daf_curve(
     duration_s: float = 10_000.0,
     dt_s: float = DEFAULT_DT_S,
     seed: int = DEFAULT_SEED,
-    spreading_s: float | None = DEFAULT_SPREADING_S,
-    gamma: float = DEFAULT_GAMMA,
+    spreading_exponent: float | None = ANALYSIS_SPREADING_EXPONENT,
+    gamma: float = ANALYSIS_GAMMA,
     warmup_s: float = DEFAULT_WARMUP_S,
     model: CoupledModel | None = None,
 ) -> DafCurve:
@@ -464,7 +461,7 @@ def daf_curve(
     model = build_model(vessel, lift) if model is None else model
     _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
     grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
-    sea = SeaState(1.0, float(peak_period_s), float(mu_rad), spreading_s, gamma)
+    sea = SeaState(1.0, float(peak_period_s), float(mu_rad), spreading_exponent, gamma)
     series = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid).channel_series(range(n_seeds))
     signals = (series, {(0, 0): 0})
     hs = np.asarray(list(hs_m), dtype=float)

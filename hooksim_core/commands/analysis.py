@@ -221,7 +221,7 @@ def cmd_capability(args: argparse.Namespace) -> int:
         dt_s=args.dt,
         tol_m=args.tol_m,
         seed=args.seed,
-        spreading_s=None if args.spreading <= 0 else args.spreading,
+        spreading_exponent=None if args.spreading <= 0 else args.spreading,
         gamma=args.gamma,
         progress=bar,
     )
@@ -316,7 +316,7 @@ def cmd_daf(args: argparse.Namespace) -> int:
 
 
 def _add_seaway_args(parser: argparse.ArgumentParser, seeds: int, duration: float) -> None:
-    from hooksim_core.analyses.studies import DEFAULT_GAMMA, DEFAULT_SEED, DEFAULT_SPREADING_S
+    from hooksim_core.analyses.studies import ANALYSIS_GAMMA, ANALYSIS_SPREADING_EXPONENT, DEFAULT_SEED
     from hooksim_core.model.dynamics import DEFAULT_DT_S
 
     parser.add_argument(
@@ -331,11 +331,11 @@ def _add_seaway_args(parser: argparse.ArgumentParser, seeds: int, duration: floa
     parser.add_argument(
         "--spreading",
         type=finite_float,
-        default=DEFAULT_SPREADING_S,
-        help=f"cos-2s spreading exponent s [-] (0: long-crested); default {DEFAULT_SPREADING_S:g}",
+        default=ANALYSIS_SPREADING_EXPONENT,
+        help=f"cos-2s spreading exponent s [-] (0: long-crested); default {ANALYSIS_SPREADING_EXPONENT:g}",
     )
     parser.add_argument(
-        "--gamma", type=positive_float, default=DEFAULT_GAMMA, help="JONSWAP peak enhancement [-]"
+        "--gamma", type=positive_float, default=ANALYSIS_GAMMA, help="JONSWAP peak enhancement [-]"
     )
     parser.add_argument("--dt", type=positive_float, default=DEFAULT_DT_S, help="integration time step [s]")
     parser.add_argument(

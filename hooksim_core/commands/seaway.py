@@ -125,7 +125,7 @@ def cmd_seaway(args: argparse.Namespace) -> int:
             "gamma": gamma,
             "spectrum": sea.spectrum if isinstance(sea.spectrum, str) else "table",
             "heading_deg": args.heading_deg,
-            "spreading": sea.spreading_s,
+            "spreading": sea.spreading_exponent,
             "spreading_function": sea.spreading_function,
         },
         "hs_target_m": sea.hs_m,
@@ -153,10 +153,11 @@ def cmd_seaway(args: argparse.Namespace) -> int:
     if args.json:
         print_json(summary)
         return 0
+    s = sea.spreading_exponent
+    spreading = "long-crested" if s is None else f"{sea.spreading_function} spreading {s:g}"
     print(
         f"Hs {sea.hs_m:g} m, Tp {sea.tp_s:.3f} s" + (f", gamma {gamma:.3g}" if gamma is not None else "")
-        + f", heading {args.heading_deg:g} deg, "
-        + ("long-crested" if sea.long_crested else f"{sea.spreading_function} spreading {sea.spreading_s:g}")
+        + f", heading {args.heading_deg:g} deg, " + spreading
     )  # fmt: skip
     print(
         f"{len(per)} realisations of {grid.duration_s:g} s (seed {args.seed}), "

@@ -39,6 +39,7 @@ import numpy as np
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.errors import InputError
 from hooksim_core.waves.headings import TWO_PI, encounter_angle_rad, ship_yaw_for_encounter_angle
+from hooksim_core.waves.sea_state import EarthSeaState
 
 # Status values; the same numbers as the constants of hooksim_msgs/msg/CapabilityAdvice.
 UNKNOWN, GO, NO_GO = 0, 1, 2
@@ -49,28 +50,6 @@ FUTURE_TOLERANCE_S = 5.0
 
 _NOTE = re.compile(r"limit (below|above) ([0-9.eE+-]+) ?m")
 NAN = math.nan
-
-
-@dataclass(frozen=True)
-class SeaStateEstimate:
-    """The latest sea-state estimate (e.g. from a wave radar).
-
-    Attributes
-    ----------
-    hs_m : float
-        Significant wave height [m].
-    tp_s : float
-        Peak period [s].
-    direction_from_rad : float
-        Mean direction the waves come FROM, ENU (REP-103) [rad].
-    stamp_s : float
-        Time at which the estimate holds, on the same clock as ``now_s`` of :func:`advise` [s].
-    """
-
-    hs_m: float
-    tp_s: float
-    direction_from_rad: float
-    stamp_s: float
 
 
 @dataclass(frozen=True)
@@ -311,7 +290,7 @@ def _fmt_deg(angle_rad: float) -> str:
 
 def advise(
     prepared: PreparedTable | None,
-    estimate: SeaStateEstimate | None,
+    estimate: EarthSeaState | None,
     ship_yaw_rad: float | None,
     now_s: float,
     settings: AdvisorSettings = AdvisorSettings(),
@@ -325,8 +304,8 @@ def advise(
     prepared : PreparedTable or None
         The capability table for the current lift (:func:`prepare_table`); None when there is none, and
         ``table_problem`` says why (e.g. "computing the capability table for the new lift: 40 %").
-    estimate : SeaStateEstimate or None
-        The latest sea-state estimate; None before the first.
+    estimate : EarthSeaState or None
+        The latest sea-state estimate (stamped); None before the first.
     ship_yaw_rad : float or None
         Current ship yaw, ENU (REP-103) [rad]; None before the first pose.
     now_s : float
@@ -433,39 +412,3 @@ def advise(
             f"limit {best[1]:.2f} m"
         )
     return Advice(NO_GO, reason, **base)
-
-
-# ----------------------------------------------------------------------------------------- lift configs
-
-
-def lift_config(crane_tip_ship_m, rope_length_m: float, load_mass_kg: float) -> dict:
-    """A lift configuration in the form of ``CapabilityTable.lift_config`` (SI units, ship frame)."""
-    return {
-        "crane_tip_ship_m": [float(v) for v in crane_tip_ship_m],
-        "rope_length_m": float(rope_length_m),
-        "load_mass_kg": float(load_mass_kg),
-    }
-
-
-def same_lift_config(a: dict, b: dict, tol_m: float = 0.05, tol_mass_fraction: float = 0.01) -> bool:
-    """Whether two lift configurations are the same within ``tol_m`` [m] (tip, rope) and
-    ``tol_mass_fraction`` of the load mass; a configuration missing a field is never the same."""
-    try:
-        tip_a, tip_b = np.asarray(a["crane_tip_ship_m"], float), np.asarray(b["crane_tip_ship_m"], float)
-        rope = abs(float(a["rope_length_m"]) - float(b["rope_length_m"]))
-        ma, mb = float(a["load_mass_kg"]), float(b["load_mass_kg"])
-    except (KeyError, TypeError, ValueError):
-        return False
-    if tip_a.shape != (3,) or tip_b.shape != (3,):
-        return False
-    mass_ok = abs(ma - mb) <= tol_mass_fraction * max(abs(ma), abs(mb), 1.0)
-    return bool(np.all(np.abs(tip_a - tip_b) <= tol_m) and rope <= tol_m and mass_ok)
-
-
-def describe_lift_config(config: dict) -> str:
-    """``tip (-46.0, 1.0, 50.1) m, rope 31.0 m, load 85.0 t``."""
-    tip = ", ".join(f"{v:.1f}" for v in config.get("crane_tip_ship_m", ()))
-    return (
-        f"tip ({tip}) m, rope {config.get('rope_length_m', NAN):.1f} m, "
-        f"load {config.get('load_mass_kg', NAN) / 1000.0:.1f} t"
-    )

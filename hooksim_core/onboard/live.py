@@ -54,54 +54,13 @@ from hooksim_core.model.dynamics import (
     integrate,
 )
 from hooksim_core.model.linear import static_equilibrium
-from hooksim_core.waves.headings import encounter_angle_rad, wrap_pi
+from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.sea_state import EarthSeaState
 
 # Output channel indices (dynamics.OUTPUT_CHANNELS).
 O_PHI, O_ALPHA, O_BETA, O_DPHI = 0, 1, 2, 3
 O_LOAD_EARTH, O_LOAD_V_EARTH, O_LOAD_SHIP, O_LOAD_V_REL = 6, 9, 12, 15
 O_ROPE_FORCE, O_MOMENT, O_TENSION = 18, 21, 24
-
-
-@dataclass(frozen=True)
-class LiveSea:
-    """The sea state of the live simulation, in earth terms.
-
-    Attributes
-    ----------
-    hs_m : float
-        Significant wave height [m], >= 0 (0 = calm water).
-    tp_s : float
-        Peak period [s].
-    direction_from_rad : float
-        Mean direction the waves come FROM, ENU (REP-103) [rad].
-    spreading_exponent : float
-        cos-2s spreading exponent s [-], >= 0; 0 or >= 1000 is taken as long-crested.
-    jonswap_gamma : float
-        JONSWAP peak enhancement [-], in [1, 10].
-    """
-
-    hs_m: float
-    tp_s: float
-    direction_from_rad: float
-    spreading_exponent: float = 10.0
-    jonswap_gamma: float = 3.3
-
-
-def seaway_sea_state(sea: LiveSea, ship_yaw_rad: float):
-    """The ``waves.seaway.SeaState`` of ``sea`` for a ship with mean yaw ``ship_yaw_rad``, or None in
-    calm water.  InputError (from the seaway) when the sea state is not valid (e.g. too steep)."""
-    from hooksim_core.waves.seaway import SeaState
-
-    if not all(math.isfinite(v) for v in (sea.hs_m, sea.tp_s, sea.direction_from_rad, ship_yaw_rad)):
-        raise InputError(f"sea state and heading must be finite, got {sea} and yaw {ship_yaw_rad!r}")
-    if sea.hs_m < 0.0:
-        raise InputError(f"significant wave height must be >= 0 m, got {sea.hs_m!r}")
-    if sea.hs_m == 0.0:
-        return None
-    s = sea.spreading_exponent
-    spreading = None if (s == 0.0 or s >= 1000.0) else float(s)
-    mu = encounter_angle_rad(sea.direction_from_rad, ship_yaw_rad)
-    return SeaState(sea.hs_m, sea.tp_s, mu, spreading, sea.jonswap_gamma)
 
 
 @dataclass
@@ -154,7 +113,7 @@ class LiveSimulation:
     Parameters
     ----------
     vessel, lift : the descriptions
-    sea : LiveSea
+    sea : EarthSeaState
     ship_yaw_rad : float
         Mean heading (ENU) [rad].
     seed : int
@@ -182,7 +141,7 @@ class LiveSimulation:
 
     vessel: Vessel
     lift: Lift
-    sea: LiveSea
+    sea: EarthSeaState
     ship_yaw_rad: float
     seed: int = 0
     output_period_s: float = 0.05
@@ -227,8 +186,8 @@ class LiveSimulation:
     def _build(self, lift: Lift) -> CoupledModel:
         return build_model(self.vessel, lift, swing_limit_rad=self.swing_limit_rad, **self.model_kwargs)
 
-    def _synthesis(self, sea: LiveSea, yaw: float):
-        sea_state = seaway_sea_state(sea, yaw)
+    def _synthesis(self, sea: EarthSeaState, yaw: float):
+        sea_state = sea.ship_frame(yaw)
         realisation = self._next_realisation
         self._next_realisation += 1
         if sea_state is None:
@@ -248,7 +207,7 @@ class LiveSimulation:
             self._equilibrium_of = self.model
         self.state = BatchState.start(self._equilibrium[None, :], self.time_s)
 
-    def set_sea(self, sea: LiveSea, ship_yaw_rad: float | None = None) -> None:
+    def set_sea(self, sea: EarthSeaState, ship_yaw_rad: float | None = None) -> None:
         """Blend to a new sea state and/or heading from now on; InputError (and no change) when invalid."""
         yaw = self.ship_yaw_rad if ship_yaw_rad is None else float(ship_yaw_rad)
         synthesis = self._synthesis(sea, yaw)  # validates first
@@ -356,7 +315,7 @@ def rz(psi: float) -> np.ndarray:
 
 
 def attitude_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
-    """R = Rz(psi) Ry(theta) Rx(phi): base_link axes in the world frame (DESIGN.md section 1)."""
+    """R = Rz(psi) Ry(theta) Rx(phi): base_link axes in the world frame (docs/conventions.md)."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cf, -sf], [0.0, sf, cf]])
@@ -456,11 +415,9 @@ def load_world(sample: Sample) -> tuple[np.ndarray, np.ndarray]:
 
 __all__ = [
     "N_INPUTS",
-    "LiveSea",
     "LiveSimulation",
     "Sample",
     "ShipKinematics",
     "load_world",
-    "seaway_sea_state",
     "ship_kinematics",
 ]

@@ -27,16 +27,15 @@ import io
 import math
 import os
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from hooksim_core.errors import InputError, read_text
 from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.sea_state import ONBOARD_GAMMA, ONBOARD_SPREADING_EXPONENT, EarthSeaState
 
-DEFAULT_SPREADING_EXPONENT = 10.0
-DEFAULT_JONSWAP_GAMMA = 3.3
 REQUIRED_COLUMNS = ("time_s", "hs_m", "tp_s", "direction_from_enu_deg")
 OPTIONAL_COLUMNS = ("spreading_exponent", "jonswap_gamma")
 
@@ -56,31 +55,6 @@ time_s, hs_m, tp_s, direction_from_enu_deg, spreading_exponent, jonswap_gamma
 
 
 @dataclass(frozen=True)
-class SeaStateValue:
-    """One directional sea state (the numbers of ``hooksim_msgs/SeaState``).
-
-    Attributes
-    ----------
-    hs_m : float
-        Significant wave height [m].
-    tp_s : float
-        Peak period [s].
-    direction_from_rad : float
-        Mean direction the waves come FROM, ENU (REP-103), in [-pi, pi) [rad].
-    spreading_exponent : float
-        cos-2s spreading exponent s [-].
-    jonswap_gamma : float
-        JONSWAP peak enhancement factor [-].
-    """
-
-    hs_m: float
-    tp_s: float
-    direction_from_rad: float
-    spreading_exponent: float = DEFAULT_SPREADING_EXPONENT
-    jonswap_gamma: float = DEFAULT_JONSWAP_GAMMA
-
-
-@dataclass(frozen=True)
 class Scenario:
     """A sea state over time (rows of the scenario file; see the module docstring).
 
@@ -92,7 +66,8 @@ class Scenario:
     hs_m, tp_s : np.ndarray, shape (n,)
     direction_from_rad : np.ndarray, shape (n,)
         Unwrapped (consecutive rows differ by at most pi) [rad].
-    spreading_exponent, jonswap_gamma : np.ndarray, shape (n,)
+    spreading_exponent, gamma : np.ndarray, shape (n,)
+        The columns ``spreading_exponent`` and ``jonswap_gamma``.
     """
 
     name: str
@@ -101,24 +76,24 @@ class Scenario:
     tp_s: np.ndarray
     direction_from_rad: np.ndarray
     spreading_exponent: np.ndarray
-    jonswap_gamma: np.ndarray
+    gamma: np.ndarray
 
     @property
     def duration_s(self) -> float:
         return float(self.time_s[-1])
 
-    def at(self, t_s: float) -> SeaStateValue:
-        """The sea state ``t_s`` seconds after the scenario start."""
+    def at(self, t_s: float) -> EarthSeaState:
+        """The sea state ``t_s`` seconds after the scenario start (not stamped)."""
 
         def interp(values: np.ndarray) -> float:
             return float(np.interp(t_s, self.time_s, values))
 
-        return SeaStateValue(
+        return EarthSeaState(
             hs_m=interp(self.hs_m),
             tp_s=interp(self.tp_s),
             direction_from_rad=wrap_pi(interp(self.direction_from_rad)),
             spreading_exponent=interp(self.spreading_exponent),
-            jonswap_gamma=interp(self.jonswap_gamma),
+            gamma=interp(self.gamma),
         )
 
 
@@ -177,8 +152,8 @@ def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
         hs_m=np.array(columns["hs_m"]),
         tp_s=np.array(columns["tp_s"]),
         direction_from_rad=direction,
-        spreading_exponent=np.array(columns.get("spreading_exponent", [DEFAULT_SPREADING_EXPONENT] * n)),
-        jonswap_gamma=np.array(columns.get("jonswap_gamma", [DEFAULT_JONSWAP_GAMMA] * n)),
+        spreading_exponent=np.array(columns.get("spreading_exponent", [ONBOARD_SPREADING_EXPONENT] * n)),
+        gamma=np.array(columns.get("jonswap_gamma", [ONBOARD_GAMMA] * n)),
     )
 
 
@@ -237,7 +212,7 @@ class RadarModel:
                 f"radar model: dropout_probability must be in [0, 1], got {self.dropout_probability!r}"
             )
 
-    def measure(self, true: SeaStateValue, rng: np.random.Generator) -> SeaStateValue | None:
+    def measure(self, true: EarthSeaState, rng: np.random.Generator) -> EarthSeaState | None:
         """One estimate of ``true``; None when it drops out.  Hs is kept >= 0 and Tp >= 0.1 s (a radar does
         not report impossible values; invalid estimates are tested by publishing them directly)."""
         if self.dropout_probability > 0.0 and rng.random() < self.dropout_probability:
@@ -246,13 +221,7 @@ class RadarModel:
         hs = true.hs_m * (1.0 + self.hs_noise_fraction * e_hs) + self.hs_bias_m
         tp = true.tp_s + self.tp_noise_s * e_tp + self.tp_bias_s
         direction = true.direction_from_rad + self.direction_noise_rad * e_dir + self.direction_bias_rad
-        return SeaStateValue(
-            hs_m=max(hs, 0.0),
-            tp_s=max(tp, 0.1),
-            direction_from_rad=wrap_pi(direction),
-            spreading_exponent=true.spreading_exponent,
-            jonswap_gamma=true.jonswap_gamma,
-        )
+        return replace(true, hs_m=max(hs, 0.0), tp_s=max(tp, 0.1), direction_from_rad=wrap_pi(direction))
 
 
 class DelayLine:

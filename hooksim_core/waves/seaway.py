@@ -1,6 +1,6 @@
 """Sea states, directional spreading and seeded discretisations of a short-crested irregular sea.
 
-Conventions (DESIGN.md section 1): a wave component travels in the direction theta, measured like the
+Conventions (docs/conventions.md): a wave component travels in the direction theta, measured like the
 encounter angle mu: 0 = towards +x (waves from astern), pi/2 = towards +y (beam waves from starboard),
 pi = head seas.  Zero forward speed, so the encounter frequency is the wave frequency.  Deep water:
 k = omega^2 / g.  The elevation of a set of components at a point (x, y) of the ship frame (from the CG) is
@@ -96,7 +96,8 @@ def _finite(name: str, value, unit: str) -> float:
 
 @dataclass(frozen=True)
 class SeaState:
-    """A stationary short-crested sea: a frequency spectrum and a directional spreading function.
+    """A stationary short-crested sea in the ship frame: a frequency spectrum and a directional spreading
+    function (the earth-frame form, with a ROS wave direction, is ``waves.sea_state.EarthSeaState``).
 
     Attributes
     ----------
@@ -104,9 +105,9 @@ class SeaState:
         Significant wave height Hm0 = 4 sqrt(m0) [m], > 0.
     tp_s : float
         Peak period [s], >= 1 s; Hs / lambda_p <= 1/7 with lambda_p = g Tp^2 / (2 pi) (breaking).
-    mean_direction_rad : float
+    encounter_angle_rad : float
         Encounter angle mu of the mean wave direction [rad] (0 = from astern, pi/2 = from starboard).
-    spreading_s : float or None
+    spreading_exponent : float or None
         Spreading exponent: s of cos^2s((theta - mean)/2) (``spreading_function="cos2s"``, the form of the
         ``hooksim_msgs/SeaState`` message) or n of cos^n(theta - mean) (``"cosn"``); >= 0 (0 = cos2s:
         isotropic, cosn: uniform over the half plane).  None or math.inf: long-crested.
@@ -120,8 +121,8 @@ class SeaState:
 
     hs_m: float
     tp_s: float
-    mean_direction_rad: float
-    spreading_s: float | None
+    encounter_angle_rad: float
+    spreading_exponent: float | None
     gamma: float | None = None
     spectrum: str | SpectrumTable = "jonswap"
     spreading_function: str = "cos2s"
@@ -146,13 +147,13 @@ class SeaState:
                 f"(breaking): Hs <= {MAX_STEEPNESS * wavelength:.3g} m at this Tp, or "
                 f"Tp >= {math.sqrt(2.0 * math.pi * hs / (MAX_STEEPNESS * GRAVITY_M_S2)):.3g} s at this Hs"
             )
-        mean = _finite("mean wave direction (encounter angle)", self.mean_direction_rad, "rad")
+        mean = _finite("mean wave direction (encounter angle)", self.encounter_angle_rad, "rad")
         if self.spreading_function not in SPREADING_FUNCTIONS:
             raise InputError(
                 f"spreading_function = {self.spreading_function!r}: must be one of "
                 f"{', '.join(SPREADING_FUNCTIONS)}"
             )
-        spreading = self.spreading_s
+        spreading = self.spreading_exponent
         if spreading is not None:
             try:
                 spreading = float(spreading)
@@ -190,29 +191,31 @@ class SeaState:
             raise InputError(
                 f"spectrum = {spectrum!r}: must be one of {', '.join(SPECTRA)} or a SpectrumTable"
             )
-        for name, value in (("hs_m", hs), ("tp_s", tp), ("mean_direction_rad", mean)):
+        for name, value in (("hs_m", hs), ("tp_s", tp), ("encounter_angle_rad", mean)):
             object.__setattr__(self, name, value)
-        object.__setattr__(self, "spreading_s", spreading)
+        object.__setattr__(self, "spreading_exponent", spreading)
         object.__setattr__(self, "gamma", gamma)
 
     @classmethod
     def from_table(
         cls,
         table: SpectrumTable,
-        mean_direction_rad: float,
-        spreading_s: float | None,
+        encounter_angle_rad: float,
+        spreading_exponent: float | None,
         spreading_function: str = "cos2s",
     ) -> SeaState:
         """A sea state with a user-supplied spectrum; Hs and Tp are the table's (4 sqrt(m0), its peak)."""
-        return cls(table.hs_m, table.tp_s, mean_direction_rad, spreading_s, None, table, spreading_function)
+        return cls(
+            table.hs_m, table.tp_s, encounter_angle_rad, spreading_exponent, None, table, spreading_function
+        )
 
     @classmethod
     def from_significant_period(
         cls,
         hs_m: float,
         ts_s: float,
-        mean_direction_rad: float,
-        spreading_s: float | None,
+        encounter_angle_rad: float,
+        spreading_exponent: float | None,
         gamma: float | None = None,
     ) -> SeaState:
         """A JONSWAP sea state given the paper's significant wave period T_s [s] (read as T1, see
@@ -221,11 +224,11 @@ class SeaState:
         if hs <= 0.0:
             raise InputError(f"significant wave height Hs = {hs!r} m is out of range: must be > 0 [m]")
         tp = tp_from_significant_period(ts_s, gamma, hs)
-        return cls(hs, tp, mean_direction_rad, spreading_s, gamma)
+        return cls(hs, tp, encounter_angle_rad, spreading_exponent, gamma)
 
     @property
     def long_crested(self) -> bool:
-        return self.spreading_s is None
+        return self.spreading_exponent is None
 
     @property
     def gamma_used(self) -> float | None:
@@ -344,7 +347,7 @@ def _spreading_cdf(s: float, kind: str) -> tuple[np.ndarray, np.ndarray]:
     return delta, cum / cum[-1]
 
 
-def sample_directions(u, mean_direction_rad: float, s: float | None, kind: str = "cos2s") -> np.ndarray:
+def sample_directions(u, mean_rad: float, s: float | None, kind: str = "cos2s") -> np.ndarray:
     """Directions theta [rad] distributed as D(theta - mean), from uniform numbers u in [0, 1).
 
     Inverse transform of the CDF tabulated on 4001 directions (the density is discretised in direction,
@@ -352,9 +355,9 @@ def sample_directions(u, mean_direction_rad: float, s: float | None, kind: str =
     """
     u = np.asarray(u, dtype=np.float64)
     if s is None:
-        return np.full(u.shape, float(mean_direction_rad))
+        return np.full(u.shape, float(mean_rad))
     delta, cdf = _spreading_cdf(_check_spreading(s, kind), kind)
-    return float(mean_direction_rad) + np.interp(u, cdf, delta)
+    return float(mean_rad) + np.interp(u, cdf, delta)
 
 
 def directional_weights(
@@ -625,7 +628,7 @@ def grid_components(
     phase = 2.0 * math.pi * _rng(seed, realisation, _STREAM_PHASE).random(n_hi + 1)[n_lo:]
     u_dir = _rng(seed, realisation, _STREAM_DIRECTION).random(n_hi + 1)[n_lo:]
     direction = sample_directions(
-        u_dir, sea_state.mean_direction_rad, sea_state.spreading_s, sea_state.spreading_function
+        u_dir, sea_state.encounter_angle_rad, sea_state.spreading_exponent, sea_state.spreading_function
     )
     amplitude = base_amplitude_m
     if amplitudes == "rayleigh":
@@ -672,8 +675,8 @@ def streaming_components(
     phase = 2.0 * math.pi * _rng(seed, realisation, _STREAM_BIN_PHASE).random(k)
     direction = sample_directions(
         _rng(seed, realisation, _STREAM_BIN_DIRECTION).random(k),
-        sea_state.mean_direction_rad,
-        sea_state.spreading_s,
+        sea_state.encounter_angle_rad,
+        sea_state.spreading_exponent,
         sea_state.spreading_function,
     )
     amplitude = np.sqrt(2.0 * bin_energy)

@@ -33,12 +33,14 @@ from importlib import resources
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from hooksim_msgs.msg import CapabilityAdvice, LiftConfig, SeaState
+from hooksim_msgs.msg import CapabilityAdvice, SeaState
+from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from hooksim_core.analyses.capability_table import read_capability_table
 from hooksim_core.errors import HooksimError, InputError
+from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import (
     GO,
     STATUS_NAMES,
@@ -46,14 +48,11 @@ from hooksim_core.onboard.advisor import (
     Advice,
     AdvisorSettings,
     PreparedTable,
-    SeaStateEstimate,
     advise,
-    describe_lift_config,
-    lift_config,
     prepare_table,
-    same_lift_config,
 )
 from hooksim_core.waves.headings import MeanHeading
+from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.common import (
     ERROR,
     LATCHED_QOS,
@@ -69,8 +68,8 @@ from hooksim_ros.common import (
     now_s,
     rejected,
     run_node,
-    stamp_to_s,
 )
+from hooksim_ros.conversions import advice_msg, earth_sea_state, lift_config, pose_yaw
 
 CASE_STUDY_TABLE = "case_study_capability.json"
 POSE_WAIT_S = 2.0  # how long an estimate's advice waits for the poses of its heading window [s, wall]
@@ -82,36 +81,11 @@ def case_study_table_path() -> str:
     return str(resources.files("hooksim_ros") / "data" / CASE_STUDY_TABLE)
 
 
-def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
-    """Yaw of the Z-Y-X (yaw, pitch, roll) decomposition of a unit quaternion [rad] (REP-103)."""
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-def advice_msg(advice: Advice, stamp, frame_id: str) -> CapabilityAdvice:
-    msg = CapabilityAdvice()
-    msg.header.stamp = stamp
-    msg.header.frame_id = frame_id
-    msg.status = advice.status
-    msg.measured_hs_m = float(advice.hs_m)
-    msg.measured_tp_s = float(advice.tp_s)
-    msg.criteria = list(advice.criteria)
-    limits = list(advice.limiting_hs_m) or [math.nan] * len(advice.criteria)
-    msg.limiting_hs_m = [float(v) for v in limits]
-    msg.utilisation = float(advice.utilisation)
-    msg.governing_criterion = advice.governing_criterion
-    msg.encounter_angle_rad = float(advice.encounter_angle_rad)
-    msg.best_ship_yaw_rad = float(advice.best_ship_yaw_rad)
-    msg.best_encounter_angle_rad = float(advice.best_encounter_angle_rad)
-    msg.best_limiting_hs_m = float(advice.best_limiting_hs_m)
-    msg.reason = advice.reason
-    return msg
-
-
 @dataclass
 class TableJob:
     """A capability table for one lift configuration: loaded, being computed, or failed."""
 
-    config: dict | None  # None: the table names no lift (used for any)
+    config: LiftConfig | None  # None: the table names no lift (used for any)
     source: str
     prepared: PreparedTable | None = None
     progress: float = 0.0
@@ -191,8 +165,8 @@ class CapabilityAdvisor(Node):
         self.lock = threading.Lock()  # guards self.jobs (background threads update them)
         self.jobs: list[TableJob] = []
         self.workers: list[subprocess.Popen] = []  # table computations (hooksim_ros.nodes.table_worker)
-        self.current_config: dict | None = None  # from lift/config; None before the first
-        self.estimate: SeaStateEstimate | None = None
+        self.current_config: LiftConfig | None = None  # from lift/config; None before the first
+        self.estimate: EarthSeaState | None = None
         self.estimate_received_s = -math.inf  # time.monotonic() at the estimate's arrival [s]
         self.advice_deferred = False  # an estimate's advice waits for the poses of its heading window
         # poses are kept for as long as an estimate can be used
@@ -205,8 +179,9 @@ class CapabilityAdvisor(Node):
         if table_file:
             table = read_capability_table(table_file)
             self.placeholder = bool(table.provenance.get("placeholder", False))
-            config = table.lift_config if table.lift_config else None
-            self.jobs.append(TableJob(config, table_file, prepared=prepare_table(table), progress=1.0))
+            self.jobs.append(
+                TableJob(table.lift_config, table_file, prepared=prepare_table(table), progress=1.0)
+            )
             if self.placeholder:
                 self.get_logger().warn(f"capability table {table_file} is a hand-made PLACEHOLDER")
         else:
@@ -216,7 +191,7 @@ class CapabilityAdvisor(Node):
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", STREAM_QOS)
         self.create_subscription(SeaState, "sea_state/estimate", self._on_estimate, SENSOR_SUB_QOS)
         self.create_subscription(PoseStamped, "ship/pose", self._on_pose, SENSOR_SUB_QOS)
-        self.create_subscription(LiftConfig, "lift/config", self._on_lift_config, LATCHED_QOS)
+        self.create_subscription(LiftConfigMsg, "lift/config", self._on_lift_config, LATCHED_QOS)
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(period, self._publish_advice, clock=wall)
         self.create_timer(1.0, self._publish_diagnostics, clock=wall)
@@ -243,18 +218,12 @@ class CapabilityAdvisor(Node):
     # --------------------------------------------------------------------------------------- inputs
 
     def _on_estimate(self, msg: SeaState) -> None:
-        self.estimate = SeaStateEstimate(
-            hs_m=msg.significant_wave_height_m,
-            tp_s=msg.peak_period_s,
-            direction_from_rad=msg.mean_direction_from_rad,
-            stamp_s=stamp_to_s(msg.header.stamp),
-        )
+        self.estimate = earth_sea_state(msg)
         self.estimate_received_s = time.monotonic()
         self._publish_advice()
 
     def _on_pose(self, msg: PoseStamped) -> None:
-        q = msg.pose.orientation
-        self.heading.add(stamp_to_s(msg.header.stamp), yaw_from_quaternion(q.x, q.y, q.z, q.w))
+        self.heading.add(*pose_yaw(msg))
         if self.advice_deferred and not self._heading_window_incomplete():
             self._publish_advice()
 
@@ -272,43 +241,37 @@ class CapabilityAdvisor(Node):
             and time.monotonic() - self.estimate_received_s < POSE_WAIT_S
         )
 
-    def _on_lift_config(self, msg: LiftConfig) -> None:
-        config = lift_config(msg.crane_tip_ship_m, msg.rope_length_m, msg.load_mass_kg)
-        values = [*config["crane_tip_ship_m"], config["rope_length_m"], config["load_mass_kg"]]
-        if (
-            not all(math.isfinite(v) for v in values)
-            or config["rope_length_m"] <= 0
-            or config["load_mass_kg"] < 0
-        ):
-            self.get_logger().error(f"ignoring an invalid lift/config: {describe_lift_config(config)}")
+    def _on_lift_config(self, msg: LiftConfigMsg) -> None:
+        config = lift_config(msg)
+        if not config.valid:
+            self.get_logger().error(f"ignoring an invalid lift/config: {config.describe()}")
             return
-        changed = self.current_config is None or not same_lift_config(config, self.current_config)
+        changed = self.current_config is None or not config.same_as(self.current_config)
         self.current_config = config
         if changed:
-            self.get_logger().info(f"lift configuration: {describe_lift_config(config)}")
+            self.get_logger().info(f"lift configuration: {config.describe()}")
             if self._job_for(config) is None:
                 self._start_job(config)
             self._publish_advice()
 
     # ---------------------------------------------------------------------------------------- tables
 
-    def _job_for(self, config: dict | None) -> TableJob | None:
+    def _job_for(self, config: LiftConfig | None) -> TableJob | None:
         """The table job for ``config`` (None: before any lift/config, the first job)."""
         with self.lock:
             if config is None:
                 return self.jobs[0] if self.jobs else None
             for job in self.jobs:
-                if job.config is None or same_lift_config(job.config, config):
+                if job.config is None or job.config.same_as(config):
                     return job
         return None
 
-    def _base_config(self) -> dict:
+    def _base_config(self) -> LiftConfig:
         from hooksim_core.io.toml import load_lift
 
-        lift = load_lift(self.lift_file or None)
-        return lift_config(lift.crane_tip_ship_m, lift.rope_length_m, lift.load_mass_kg)
+        return LiftConfig.of(load_lift(self.lift_file or None))
 
-    def _start_job(self, config: dict) -> None:
+    def _start_job(self, config: LiftConfig) -> None:
         job = TableJob(config, f"computed by {self.table_function}", started_s=time.monotonic())
         with self.lock:
             self.jobs.append(job)
@@ -316,18 +279,18 @@ class CapabilityAdvisor(Node):
             resolve_function(self.table_function)  # fail at once when it does not exist
         except HooksimError as exc:
             job.problem = (
-                f"no capability table for this lift ({describe_lift_config(config)}) and none can be "
+                f"no capability table for this lift ({config.describe()}) and none can be "
                 f"computed: {exc}; give one with table_file"
             )
             self.get_logger().error(job.problem)
             return
-        self.get_logger().info(
-            f"computing a capability table for {describe_lift_config(config)} in the background"
-        )
-        threading.Thread(target=self._compute, args=(job,), name="capability-table", daemon=True).start()
+        self.get_logger().info(f"computing a capability table for {config.describe()} in the background")
+        threading.Thread(
+            target=self._compute, args=(job, config), name="capability-table", daemon=True
+        ).start()
 
-    def _compute(self, job: TableJob) -> None:
-        """Background thread: run ``hooksim_ros.nodes.table_worker`` for ``job.config`` as a child process and
+    def _compute(self, job: TableJob, config: LiftConfig) -> None:
+        """Background thread: run ``hooksim_ros.nodes.table_worker`` for ``config`` as a child process and
         follow its progress; never raises."""
         out = os.path.join(tempfile.mkdtemp(prefix="hooksim-advisor-"), "table.json")
         command = [
@@ -337,7 +300,7 @@ class CapabilityAdvisor(Node):
             self.table_function,
             self.vessel_file,
             self.lift_file,
-            json.dumps(job.config),
+            json.dumps(config.to_dict()),
             out,
         ]
         last_error = ""
@@ -390,9 +353,10 @@ class CapabilityAdvisor(Node):
             return job.prepared, ""
         if job.problem:
             return None, job.problem
-        return None, (
-            f"computing the capability table for this lift ({describe_lift_config(job.config)}) in the "
-            f"background: {job.progress:.0%}"
+        lift = job.config.describe() if job.config is not None else "any lift"  # computed jobs have one
+        return (
+            None,
+            f"computing the capability table for this lift ({lift}) in the background: {job.progress:.0%}",
         )
 
     def _publish_advice(self) -> None:
@@ -447,7 +411,7 @@ class CapabilityAdvisor(Node):
             "table_progress": job.progress if job else 0.0,
             "alpha_factor": self.settings.alpha_factor,
             "hysteresis_m": self.settings.hysteresis_m,
-            "lift_config": describe_lift_config(self.current_config) if self.current_config else "(none yet)",
+            "lift_config": self.current_config.describe() if self.current_config else "(none yet)",
         }
         if self.last_advice is not None:
             values["reason"] = self.last_advice.reason

@@ -22,8 +22,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from hooksim_core.errors import InputError
-from hooksim_core.onboard.sea_state_source import DelayLine, RadarModel, SeaStateValue, load_scenario
-from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.onboard.sea_state_source import DelayLine, RadarModel, load_scenario
+from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.common import (
     ERROR,
     LATCHED_QOS,
@@ -38,8 +38,8 @@ from hooksim_ros.common import (
     now_s,
     rejected,
     run_node,
-    s_to_stamp,
 )
+from hooksim_ros.conversions import earth_sea_state, sea_state_msg
 
 POLL_PERIOD_S = 0.02  # wall clock: checks whether an estimate is due (cheap; works at any time_scale)
 RADAR_PARAMETERS = {
@@ -52,29 +52,6 @@ RADAR_PARAMETERS = {
     "direction_bias_deg": ("direction_bias_rad", math.pi / 180.0),
     "dropout_probability": ("dropout_probability", 1.0),
 }
-
-
-def sea_state_msg(value: SeaStateValue, stamp_s: float, frame_id: str, source: str) -> SeaState:
-    msg = SeaState()
-    msg.header.stamp = s_to_stamp(stamp_s)
-    msg.header.frame_id = frame_id
-    msg.significant_wave_height_m = float(value.hs_m)
-    msg.peak_period_s = float(value.tp_s)
-    msg.mean_direction_from_rad = float(wrap_pi(value.direction_from_rad))
-    msg.spreading_exponent = float(value.spreading_exponent)
-    msg.jonswap_gamma = float(value.jonswap_gamma)
-    msg.source = source
-    return msg
-
-
-def sea_state_value(msg: SeaState) -> SeaStateValue:
-    return SeaStateValue(
-        hs_m=msg.significant_wave_height_m,
-        tp_s=msg.peak_period_s,
-        direction_from_rad=msg.mean_direction_from_rad,
-        spreading_exponent=msg.spreading_exponent,
-        jonswap_gamma=msg.jonswap_gamma,
-    )
 
 
 class SeaStateSource(Node):
@@ -139,13 +116,13 @@ class SeaStateSource(Node):
 
         self.publisher = self.create_publisher(SeaState, "sea_state/estimate", STREAM_QOS)
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", STREAM_QOS)
-        self.true_value: SeaStateValue | None = None
+        self.true_value: EarthSeaState | None = None
         if self.source == "simulator":
             self.create_subscription(SeaState, "sea_state/true", self._on_true, LATCHED_QOS)
         self.started_at_s: float | None = None  # node time of the scenario start
         self.next_due_s: float | None = None
         self.published = self.dropouts = self.missing_true = 0
-        self.last: SeaStateValue | None = None
+        self.last: EarthSeaState | None = None
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
         self.create_timer(1.0, self._publish_diagnostics, clock=wall)
@@ -180,7 +157,7 @@ class SeaStateSource(Node):
     # --------------------------------------------------------------------------------------- inputs
 
     def _on_true(self, msg: SeaState) -> None:
-        self.true_value = sea_state_value(msg)
+        self.true_value = earth_sea_state(msg)
 
     # ------------------------------------------------------------------------------------ estimates
 

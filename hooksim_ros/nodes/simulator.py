@@ -29,12 +29,11 @@ import math
 import sys
 import threading
 import time
-from dataclasses import replace
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
-from hooksim_msgs.msg import LiftConfig, LoadState, SeaState
+from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
+from hooksim_msgs.msg import LoadState, SeaState
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
@@ -44,21 +43,11 @@ from sensor_msgs.msg import Imu
 
 from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.io.toml import check_lift_fits_vessel, load_lift, load_vessel
-from hooksim_core.onboard.live import (
-    O_ALPHA,
-    O_BETA,
-    O_LOAD_SHIP,
-    O_LOAD_V_REL,
-    O_MOMENT,
-    O_ROPE_FORCE,
-    O_TENSION,
-    LiveSea,
-    LiveSimulation,
-    load_world,
-    ship_kinematics,
-)
-from hooksim_core.onboard.sea_state_source import SeaStateValue, load_scenario
+from hooksim_core.model.description import Lift, LiftConfig
+from hooksim_core.onboard.live import LiveSimulation, Sample, load_world, ship_kinematics
+from hooksim_core.onboard.sea_state_source import load_scenario
 from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.common import (
     CRANE_FRAME,
     ERROR,
@@ -77,7 +66,16 @@ from hooksim_ros.common import (
     run_node,
     s_to_stamp,
 )
-from hooksim_ros.nodes.sea_state import sea_state_msg
+from hooksim_ros.conversions import (
+    fill_imu,
+    fill_load_state,
+    fill_point,
+    fill_pose,
+    fill_twist,
+    fill_wrench,
+    lift_config_msg,
+    sea_state_msg,
+)
 
 SEA_PARAMETERS = ("hs_m", "tp_s", "wave_direction_from_deg", "spreading_exponent", "jonswap_gamma")
 LIFT_PARAMETERS = ("crane_tip_ship_m", "rope_length_m", "load_mass_kg")
@@ -273,7 +271,7 @@ class Simulator(Node):
         self.pub_point = stream(PointStamped, "load/position")
         self.pub_wrench = stream(WrenchStamped, "crane/moment")
         self.pub_sea = self.create_publisher(SeaState, "sea_state/true", LATCHED_QOS)
-        self.pub_lift = self.create_publisher(LiftConfig, "lift/config", LATCHED_QOS)
+        self.pub_lift = self.create_publisher(LiftConfigMsg, "lift/config", LATCHED_QOS)
         self.pub_diag = stream(DiagnosticArray, "/diagnostics")
         self.pub_clock = stream(ClockMsg, "/clock") if self.time_scale != 1.0 else None
         self._messages()
@@ -326,25 +324,25 @@ class Simulator(Node):
     def _value(self, name: str, changes: dict):
         return changes[name] if name in changes else self.get_parameter(name).value
 
-    def _sea(self, changes: dict) -> LiveSea:
-        return LiveSea(
+    def _sea(self, changes: dict) -> EarthSeaState:
+        return EarthSeaState(
             hs_m=float(self._value("hs_m", changes)),
             tp_s=float(self._value("tp_s", changes)),
             direction_from_rad=wrap_pi(math.radians(self._value("wave_direction_from_deg", changes))),
             spreading_exponent=float(self._value("spreading_exponent", changes)),
-            jonswap_gamma=float(self._value("jonswap_gamma", changes)),
+            gamma=float(self._value("jonswap_gamma", changes)),
         )
 
-    def _lift(self, changes: dict):
+    def _lift(self, changes: dict) -> Lift:
         tip = list(self._value("crane_tip_ship_m", changes))
         if len(tip) != 3 or not all(finite(v) for v in tip):
             raise InputError(f"crane_tip_ship_m must be 3 finite numbers [m], got {tip}")
-        lift = replace(
-            self.base_lift,
-            crane_tip_ship_m=np.array(tip, dtype=float),
-            rope_length_m=float(self._value("rope_length_m", changes)),
-            load_mass_kg=float(self._value("load_mass_kg", changes)),
+        config = LiftConfig(
+            (float(tip[0]), float(tip[1]), float(tip[2])),
+            float(self._value("rope_length_m", changes)),
+            float(self._value("load_mass_kg", changes)),
         )
+        lift = config.applied_to(self.base_lift)
         if not lift.rope_length_m > 0:
             raise InputError(f"rope_length_m must be > 0 m, got {lift.rope_length_m}")
         check_lift_fits_vessel(lift, self.vessel, "parameters", None)
@@ -385,12 +383,8 @@ class Simulator(Node):
         return accepted()
 
     def _follow_scenario(self) -> None:
-        value = self.scenario.at(self.live.time_s)
-        sea = LiveSea(
-            value.hs_m, value.tp_s, value.direction_from_rad, value.spreading_exponent, value.jonswap_gamma
-        )
         try:
-            self.live.set_sea(sea)
+            self.live.set_sea(self.scenario.at(self.live.time_s))
         except HooksimError as exc:
             self.get_logger().error(f"scenario at t = {self.live.time_s:.0f} s: {exc}; keeping the sea state")
         self.next_scenario_s = self.live.time_s + self.scenario_update_s
@@ -408,86 +402,49 @@ class Simulator(Node):
         # A simulated MRU: no covariance known (all zeros, sensor_msgs/Imu).
         self.m_clock = ClockMsg()
 
-    def _publish_sample(self, sample) -> None:
+    def _publish_sample(self, sample: Sample) -> None:
         """Fill and publish the streams of one sample; a stream nobody subscribes to is skipped (streams
         are volatile: nobody would ever get those messages)."""
         stamp = s_to_stamp(self.epoch_s + sample.time_s)
-        o = sample.outputs.tolist()
+        outputs = sample.outputs.tolist()
         want_pose = self.pub_pose.get_subscription_count() > 0
         want_twist = self.pub_twist.get_subscription_count() > 0
         want_imu = self.pub_imu.get_subscription_count() > 0
         if want_pose or want_twist or want_imu:
-            kin = ship_kinematics(sample)
+            kinematics = ship_kinematics(sample)
             if want_pose:
-                pose = self.m_pose
-                pose.header.stamp = stamp
-                p, q = pose.pose.position, pose.pose.orientation
-                p.x, p.y, p.z = kin.position_world_m
-                q.x, q.y, q.z, q.w = kin.orientation_xyzw
-                self.pub_pose.publish(pose)
+                fill_pose(self.m_pose, stamp, kinematics)
+                self.pub_pose.publish(self.m_pose)
             if want_twist:
-                twist = self.m_twist
-                twist.header.stamp = stamp
-                lin, ang = twist.twist.linear, twist.twist.angular
-                lin.x, lin.y, lin.z = kin.velocity_body_m_s
-                ang.x, ang.y, ang.z = kin.angular_velocity_body_rad_s
-                self.pub_twist.publish(twist)
+                fill_twist(self.m_twist, stamp, kinematics)
+                self.pub_twist.publish(self.m_twist)
             if want_imu:
-                imu = self.m_imu
-                imu.header.stamp = stamp
-                iq, iw, ia = imu.orientation, imu.angular_velocity, imu.linear_acceleration
-                iq.x, iq.y, iq.z, iq.w = kin.orientation_xyzw
-                iw.x, iw.y, iw.z = kin.angular_velocity_body_rad_s
-                ia.x, ia.y, ia.z = kin.specific_force_body_m_s2
-                self.pub_imu.publish(imu)
+                fill_imu(self.m_imu, stamp, kinematics)
+                self.pub_imu.publish(self.m_imu)
 
         want_load = self.pub_load.get_subscription_count() > 0
         want_point = self.pub_point.get_subscription_count() > 0
         if want_load or want_point:
             position, velocity = load_world(sample)
             if want_load:
-                load = self.m_load
-                load.header.stamp = stamp
-                load.position_world_m = position
-                load.velocity_world_m_s = velocity
-                load.position_ship_m = o[O_LOAD_SHIP : O_LOAD_SHIP + 3]
-                load.velocity_relative_ship_m_s = o[O_LOAD_V_REL : O_LOAD_V_REL + 3]
-                load.alpha_rad, load.beta_rad = o[O_ALPHA], o[O_BETA]
-                load.rope_tension_n = o[O_TENSION]
-                self.pub_load.publish(load)
+                fill_load_state(self.m_load, stamp, outputs, position, velocity)
+                self.pub_load.publish(self.m_load)
             if want_point:
-                point = self.m_point
-                point.header.stamp = stamp
-                point.point.x, point.point.y, point.point.z = position.tolist()
-                self.pub_point.publish(point)
+                fill_point(self.m_point, stamp, position)
+                self.pub_point.publish(self.m_point)
 
         if self.pub_wrench.get_subscription_count() > 0:
-            wrench = self.m_wrench
-            wrench.header.stamp = stamp
-            f, t = wrench.wrench.force, wrench.wrench.torque
-            f.x, f.y, f.z = o[O_ROPE_FORCE : O_ROPE_FORCE + 3]
-            t.x, t.y, t.z = o[O_MOMENT : O_MOMENT + 3]
-            self.pub_wrench.publish(wrench)
+            fill_wrench(self.m_wrench, stamp, outputs)
+            self.pub_wrench.publish(self.m_wrench)
         self.published += 1
 
     def _publish_sea_state(self) -> None:
-        sea = self.live.sea
-        value = SeaStateValue(
-            sea.hs_m, sea.tp_s, sea.direction_from_rad, sea.spreading_exponent, sea.jonswap_gamma
-        )
-        self.pub_sea.publish(
-            sea_state_msg(value, self.epoch_s + self.live.time_s, self.world_frame, "simulator")
-        )
+        stamp_s = self.epoch_s + self.live.time_s
+        self.pub_sea.publish(sea_state_msg(self.live.sea, stamp_s, self.world_frame, "simulator"))
 
     def _publish_lift_config(self) -> None:
-        lift = self.live.lift
-        msg = LiftConfig()
-        msg.header.stamp = s_to_stamp(self.epoch_s + self.live.time_s)
-        msg.header.frame_id = self.ship_frame
-        msg.crane_tip_ship_m = [float(v) for v in lift.crane_tip_ship_m]
-        msg.rope_length_m = float(lift.rope_length_m)
-        msg.load_mass_kg = float(lift.load_mass_kg)
-        self.pub_lift.publish(msg)
+        config = LiftConfig.of(self.live.lift)
+        self.pub_lift.publish(lift_config_msg(config, self.epoch_s + self.live.time_s, self.ship_frame))
 
     # -------------------------------------------------------------------------------------- stepping
 

@@ -18,12 +18,11 @@ import importlib
 import inspect
 import json
 import sys
-from dataclasses import replace
 
-import numpy as np
+from hooksim_core.model.description import LiftConfig
 
 
-def compute(spec: str, vessel_file: str, lift_file: str, config: dict, out: str) -> None:
+def compute(spec: str, vessel_file: str, lift_file: str, config: LiftConfig, out: str) -> None:
     from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
     from hooksim_core.errors import InputError
     from hooksim_core.io.toml import load_lift, load_vessel
@@ -32,14 +31,11 @@ def compute(spec: str, vessel_file: str, lift_file: str, config: dict, out: str)
     function = getattr(importlib.import_module(module_name), attr)
     vessel = load_vessel(vessel_file or None)
     base = load_lift(lift_file or None)
-    lift = replace(
-        base,
-        name=f"{base.name} (tip {config['crane_tip_ship_m']} m, rope {config['rope_length_m']} m, "
-        f"load {config['load_mass_kg']} kg)",
-        crane_tip_ship_m=np.array(config["crane_tip_ship_m"], dtype=float),
-        rope_length_m=float(config["rope_length_m"]),
-        load_mass_kg=float(config["load_mass_kg"]),
+    name = (
+        f"{base.name} (tip {list(config.crane_tip_ship_m)} m, rope {config.rope_length_m} m, "
+        f"load {config.load_mass_kg} kg)"
     )
+    lift = config.applied_to(base, name)
 
     def progress(fraction: float) -> None:
         print(f"progress {min(max(float(fraction), 0.0), 1.0):.4f}", flush=True)
@@ -60,7 +56,7 @@ def main(argv: list[str]) -> int:
         return 2
     spec, vessel_file, lift_file, config_json, out = argv
     try:
-        compute(spec, vessel_file, lift_file, json.loads(config_json), out)
+        compute(spec, vessel_file, lift_file, LiftConfig.from_dict(json.loads(config_json)), out)
     except Exception as exc:  # the advisor shows this in its advice reason
         print(f"error {type(exc).__name__}: {exc}".replace("\n", " "), flush=True)
         return 1

@@ -1,0 +1,178 @@
+"""Every conversion between ROS messages and hooksim_core values, in one place (the nodes hold no others).
+
+- ``hooksim_msgs/SeaState`` <-> :class:`hooksim_core.waves.sea_state.EarthSeaState` (stamped);
+- ``hooksim_msgs/LiftConfig`` <-> :class:`hooksim_core.model.description.LiftConfig`;
+- :class:`hooksim_core.onboard.advisor.Advice` -> ``hooksim_msgs/CapabilityAdvice``;
+- ``geometry_msgs/PoseStamped`` -> the ship yaw (REP-103);
+- a simulator sample (:mod:`hooksim_core.onboard.live`) -> the pose, twist, IMU, load and crane messages,
+  filled in place (the simulator reuses its message objects for every sample).
+
+Stamps: :func:`hooksim_ros.common.stamp_to_s` and :func:`hooksim_ros.common.s_to_stamp`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
+from hooksim_msgs.msg import CapabilityAdvice, LoadState
+from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
+from hooksim_msgs.msg import SeaState as SeaStateMsg
+from sensor_msgs.msg import Imu
+
+from hooksim_core.model.description import LiftConfig
+from hooksim_core.onboard.advisor import Advice
+from hooksim_core.onboard.live import (
+    O_ALPHA,
+    O_BETA,
+    O_LOAD_SHIP,
+    O_LOAD_V_REL,
+    O_MOMENT,
+    O_ROPE_FORCE,
+    O_TENSION,
+    ShipKinematics,
+)
+from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_ros.common import s_to_stamp, stamp_to_s
+
+# ------------------------------------------------------------------------------------------ sea state
+
+
+def earth_sea_state(msg: SeaStateMsg) -> EarthSeaState:
+    """The sea state of a message, stamped with its header's stamp [s]."""
+    return EarthSeaState(
+        hs_m=msg.significant_wave_height_m,
+        tp_s=msg.peak_period_s,
+        direction_from_rad=msg.mean_direction_from_rad,
+        spreading_exponent=msg.spreading_exponent,
+        gamma=msg.jonswap_gamma,
+        stamp_s=stamp_to_s(msg.header.stamp),
+    )
+
+
+def sea_state_msg(sea: EarthSeaState, stamp_s: float, frame_id: str, source: str) -> SeaStateMsg:
+    """A message of ``sea`` stamped ``stamp_s`` [s] (the direction wrapped to [-pi, pi))."""
+    msg = SeaStateMsg()
+    msg.header.stamp = s_to_stamp(stamp_s)
+    msg.header.frame_id = frame_id
+    msg.significant_wave_height_m = float(sea.hs_m)
+    msg.peak_period_s = float(sea.tp_s)
+    msg.mean_direction_from_rad = float(wrap_pi(sea.direction_from_rad))
+    msg.spreading_exponent = float(sea.spreading_exponent)
+    msg.jonswap_gamma = float(sea.gamma)
+    msg.source = source
+    return msg
+
+
+# ---------------------------------------------------------------------------------------------- lift
+
+
+def lift_config(msg: LiftConfigMsg) -> LiftConfig:
+    """The configuration of a message (not checked: see ``LiftConfig.valid``)."""
+    x, y, z = (float(v) for v in msg.crane_tip_ship_m)
+    return LiftConfig((x, y, z), float(msg.rope_length_m), float(msg.load_mass_kg))
+
+
+def lift_config_msg(config: LiftConfig, stamp_s: float, frame_id: str) -> LiftConfigMsg:
+    msg = LiftConfigMsg()
+    msg.header.stamp = s_to_stamp(stamp_s)
+    msg.header.frame_id = frame_id
+    msg.crane_tip_ship_m = list(config.crane_tip_ship_m)
+    msg.rope_length_m = config.rope_length_m
+    msg.load_mass_kg = config.load_mass_kg
+    return msg
+
+
+# -------------------------------------------------------------------------------------------- advice
+
+
+def advice_msg(advice: Advice, stamp: Time, frame_id: str) -> CapabilityAdvice:
+    msg = CapabilityAdvice()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.status = advice.status
+    msg.measured_hs_m = float(advice.hs_m)
+    msg.measured_tp_s = float(advice.tp_s)
+    msg.criteria = list(advice.criteria)
+    limits = list(advice.limiting_hs_m) or [math.nan] * len(advice.criteria)
+    msg.limiting_hs_m = [float(v) for v in limits]
+    msg.utilisation = float(advice.utilisation)
+    msg.governing_criterion = advice.governing_criterion
+    msg.encounter_angle_rad = float(advice.encounter_angle_rad)
+    msg.best_ship_yaw_rad = float(advice.best_ship_yaw_rad)
+    msg.best_encounter_angle_rad = float(advice.best_encounter_angle_rad)
+    msg.best_limiting_hs_m = float(advice.best_limiting_hs_m)
+    msg.reason = advice.reason
+    return msg
+
+
+# ---------------------------------------------------------------------------------------------- ship
+
+
+def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Yaw of the Z-Y-X (yaw, pitch, roll) decomposition of a unit quaternion [rad] (REP-103)."""
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def pose_yaw(msg: PoseStamped) -> tuple[float, float]:
+    """(stamp [s], ship yaw [rad]) of a pose."""
+    q = msg.pose.orientation
+    return stamp_to_s(msg.header.stamp), yaw_from_quaternion(q.x, q.y, q.z, q.w)
+
+
+def fill_pose(msg: PoseStamped, stamp: Time, kinematics: ShipKinematics) -> None:
+    msg.header.stamp = stamp
+    p, q = msg.pose.position, msg.pose.orientation
+    p.x, p.y, p.z = kinematics.position_world_m
+    q.x, q.y, q.z, q.w = kinematics.orientation_xyzw
+
+
+def fill_twist(msg: TwistStamped, stamp: Time, kinematics: ShipKinematics) -> None:
+    msg.header.stamp = stamp
+    linear, angular = msg.twist.linear, msg.twist.angular
+    linear.x, linear.y, linear.z = kinematics.velocity_body_m_s
+    angular.x, angular.y, angular.z = kinematics.angular_velocity_body_rad_s
+
+
+def fill_imu(msg: Imu, stamp: Time, kinematics: ShipKinematics) -> None:
+    """A simulated motion reference unit at the CG: no covariance known (all zeros, sensor_msgs/Imu)."""
+    msg.header.stamp = stamp
+    q, w, a = msg.orientation, msg.angular_velocity, msg.linear_acceleration
+    q.x, q.y, q.z, q.w = kinematics.orientation_xyzw
+    w.x, w.y, w.z = kinematics.angular_velocity_body_rad_s
+    a.x, a.y, a.z = kinematics.specific_force_body_m_s2
+
+
+def fill_load_state(
+    msg: LoadState,
+    stamp: Time,
+    outputs: Sequence[float],
+    position_world_m: npt.NDArray[np.float64],
+    velocity_world_m_s: npt.NDArray[np.float64],
+) -> None:
+    """``outputs``: a sample's output channels (``dynamics.OUTPUT_CHANNELS``) as a list."""
+    msg.header.stamp = stamp
+    msg.position_world_m = position_world_m
+    msg.velocity_world_m_s = velocity_world_m_s
+    msg.position_ship_m = outputs[O_LOAD_SHIP : O_LOAD_SHIP + 3]
+    msg.velocity_relative_ship_m_s = outputs[O_LOAD_V_REL : O_LOAD_V_REL + 3]
+    msg.alpha_rad, msg.beta_rad = outputs[O_ALPHA], outputs[O_BETA]
+    msg.rope_tension_n = outputs[O_TENSION]
+
+
+def fill_point(msg: PointStamped, stamp: Time, position_world_m: npt.NDArray[np.float64]) -> None:
+    msg.header.stamp = stamp
+    msg.point.x, msg.point.y, msg.point.z = position_world_m.tolist()
+
+
+def fill_wrench(msg: WrenchStamped, stamp: Time, outputs: Sequence[float]) -> None:
+    """Force = the rope force on the crane tip, torque = the foundation moment (base_link axes)."""
+    msg.header.stamp = stamp
+    force, torque = msg.wrench.force, msg.wrench.torque
+    force.x, force.y, force.z = outputs[O_ROPE_FORCE : O_ROPE_FORCE + 3]
+    torque.x, torque.y, torque.z = outputs[O_MOMENT : O_MOMENT + 3]
