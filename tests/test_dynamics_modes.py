@@ -27,7 +27,7 @@ def linear_lever_case(case):
 
 def test_case_study_frequencies_match_the_paper(case):
     summary = eigen_summary(*case)
-    # Paper (Fig. 5, Eq. 20-22) as reconstructed in DESIGN.md section 4.
+    # Paper (Fig. 5, Eq. 20-22) as reconstructed in docs/case-study.md.
     assert summary["with_load"] == pytest.approx([0.368, 0.563, 0.588], abs=0.002)
     assert summary["without_load"] == pytest.approx([0.397], abs=0.002)
     assert summary["pendulum"] == pytest.approx(0.563, abs=0.001)

@@ -1,4 +1,4 @@
-"""Encounter angle <-> ROS heading conversions (DESIGN.md section 1, REP-103)."""
+"""Encounter angle <-> ROS heading conversions (docs/conventions.md, REP-103)."""
 
 import math
 

@@ -4,7 +4,7 @@
     x = (surge xi, sway eta, heave zeta, pitch theta, yaw psi) prescribed.
 
 Row 1 is the moment balance of the ship alone about the earth-fixed xi axis through its CG, with the load's
-reaction force m (g_vec - a_M) acting at the crane tip (DESIGN.md section 2); rows 2 and 3 are the
+reaction force m (g_vec - a_M) acting at the crane tip (docs/conventions.md); rows 2 and 3 are the
 Euler-Lagrange equations of the point load for alpha and beta, written as m (a_M - g_vec) . dr_M/dq = 0;
 row 3 is divided by cos(alpha) as in the paper.  x is linearised as in the paper: every component of x and
 of its derivatives is scaled by a bookkeeping parameter eps and only the terms of order eps^0 and eps^1 are

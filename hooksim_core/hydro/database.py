@@ -17,7 +17,7 @@ Conventions (stored once, converted at the edge by the readers)
   WAMIT writes ``Re{X e^{+i w t}}``: its values are the complex conjugates.
 - Radiation force ``F = -A x'' - B x'``, so the equation of motion of the free ship reads
   ``[-w^2 (M + A) - i w B + C] xi = X``.
-- Headings: the encounter angle mu of DESIGN.md section 1, 0 = following waves (travelling towards +x),
+- Headings: the encounter angle mu of docs/conventions.md, 0 = following waves (travelling towards +x),
   pi/2 = beam waves from starboard (towards +y), pi = head seas; this is Capytaine's ``wave_direction`` and
   WAMIT's BETA.  Stored in [0, 2 pi), ascending.
 - Incident wave: elevation ``A exp(i k (x cos mu + y sin mu))`` with x, y measured from the reference point,

@@ -4,7 +4,7 @@ Same equations as ``eom_generated.coupled_terms`` (the sympy derivation of ``too
 with 3-vectors so that one evaluation costs about a third of the expanded symbolic form;
 ``tests/test_eom_vector_form.py`` checks the two agree to round-off at random states and inputs.
 
-Notation (DESIGN.md sections 1-2).  Ship frame vectors: the load from the CG s(alpha, beta) =
+Notation (docs/conventions.md).  Ship frame vectors: the load from the CG s(alpha, beta) =
 r_ST + R_ST (0, 0, -l), its partial derivatives s_a, s_b.  R_ES = (I + W) Rx(phi) to first order in pitch
 theta and yaw psi, W = skew(w), w = (0, theta, psi).  With rho = Rx s the earth-frame load vector without the
 small rotations,

@@ -1,4 +1,4 @@
-"""Wave encounter angle <-> ROS headings (DESIGN.md section 1), as pure functions.
+"""Wave encounter angle <-> ROS headings (docs/conventions.md), as pure functions.
 
 Conventions
 -----------

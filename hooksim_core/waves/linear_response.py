@@ -2,7 +2,7 @@
 
 A :class:`LinearResponse` is what the hydrodynamic database (issue 5, from a BEM solver) hands to the
 synthesis: complex transfer functions H(omega, mu) per channel of :data:`RESPONSE_CHANNELS`, at the ship's CG,
-relative to the wave elevation at the CG, in Capytaine's e^{-i omega t} convention (DESIGN.md section 1):
+relative to the wave elevation at the CG, in Capytaine's e^{-i omega t} convention (docs/conventions.md):
 for a regular wave of complex amplitude A at the CG the response is Re{H A e^{-i omega t}}; rates are
 -i omega H, accelerations -omega^2 H.  mu is the encounter angle of the wave's travel direction (0 = from
 astern, pi/2 = from starboard, pi = head seas); zero forward speed.

@@ -24,7 +24,7 @@ float64[3] position_ship_m
 # (the "relative" criterion: lifting off the deck) [m/s].
 float64[3] velocity_relative_ship_m_s
 
-# Load swing angles of the rope relative to the ship [rad] (DESIGN.md section 1: the rope direction is
+# Load swing angles of the rope relative to the ship [rad] (docs/conventions.md: the rope direction is
 # R_ST (0, 0, -1) with R_ST = Ry(beta) Rx(alpha), in base_link axes):
 #   alpha: athwartships swing, rotation about the ship's x axis; alpha > 0 swings the load to port (+y);
 #   beta : fore-aft swing, rotation about the rotated y axis; beta > 0 swings the load aft (-x).
