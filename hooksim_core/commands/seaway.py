@@ -189,7 +189,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Discretise a short-crested sea state (JONSWAP or Pierson-Moskowitz spectrum, cos-2s or "
         "cos-n spreading) into seeded realisations and report the realised significant wave height "
         "4 sqrt(m0) [m] and peak period [s] of the elevation at the CG, per realisation and pooled. "
-        "Ship motions use the PROVISIONAL closed-form response (until the BEM database is in). "
         "See docs/seaway.md.",
     )
     p.add_argument("--hs", type=_number, required=True, metavar="M", help="significant wave height Hm0 [m]")

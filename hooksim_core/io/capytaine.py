@@ -367,8 +367,8 @@ def parametric_hull(
     1 at the perpendiculars (the stem and stern are vertical knife edges).  A small p_b gives V-shaped ends
     below a fuller waterplane (p_t).  p_b and p_t are solved so that the hull displaces
     ``displaced_volume_m3`` at T and its KM = KB + BM equals ``km_m`` (for the vessel: KG + GM); without
-    ``km_m`` a single exponent (p_b = p_t) is solved from the volume.  Stands in for the hull offsets of
-    issue 4 (``hooksim_core.hydro.hull``), which aim at the same displacement and GM.
+    ``km_m`` a single exponent (p_b = p_t) is solved from the volume.  An alternative to a vessel's hull
+    offsets (``hooksim_core.hydro.hull``) for a vessel that has none.
     """
     from scipy.optimize import brentq
 

@@ -1,6 +1,6 @@
 """Frequency-domain transfer functions of the linear ship motions and the exciting roll moment.
 
-A :class:`LinearResponse` is what the hydrodynamic database (issue 5, from a BEM solver) hands to the
+A :class:`LinearResponse` is what the hydrodynamic database (from a BEM solver) hands to the
 synthesis: complex transfer functions H(omega, mu) per channel of :data:`RESPONSE_CHANNELS`, at the ship's CG,
 relative to the wave elevation at the CG, in Capytaine's e^{-i omega t} convention (docs/conventions.md):
 for a regular wave of complex amplitude A at the CG the response is Re{H A e^{-i omega t}}; rates are
