@@ -37,7 +37,7 @@ PY_IDENTITY := import sys; v = sys.version_info; sys.stdout.write("%s %d.%d.%d\n
 
 # List the commands.
 help:
-	@echo "make test    set up (about 45 s the first time, then under 1 s), lint, run the tests"
+	@echo "make test    set up (the first time takes minutes: see README.md), lint, run the tests"
 	@echo "make demo    set up, then run .venv/bin/hooksim demo"
 	@echo "make bench   set up, then run benchmarks/*.py one after another"
 	@echo "make lint    ruff check + ruff format --check"
