@@ -1,5 +1,6 @@
-"""What every hooksim node shares: QoS profiles, frame names, time and message conversions, parameter
-declarations with ranges, diagnostics, and ``run_node`` (the ``main()`` of demo_nodes_py).
+"""What every hooksim node shares: QoS profiles, frame names, time stamps, parameter tables with ranges,
+diagnostics, and ``run_node`` (the ``main()`` of demo_nodes_py).  Message <-> core conversions are in
+:mod:`hooksim_ros.conversions`.
 
 QoS (README, "ROS 2 topics"):
 
@@ -18,6 +19,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import rclpy
@@ -106,6 +108,51 @@ def declare(
         constraints = constraints or f"in [{low:g}, {high:g}]"
     descriptor.additional_constraints = constraints
     return node.declare_parameter(name, default, descriptor).value
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One row of a node's parameter table: what :func:`declare` takes.
+
+    Attributes
+    ----------
+    name : str
+    default : Any
+        The value when none is given (its type is the parameter's type).
+    description : str
+        What it is, with its unit in brackets.
+    low, high : float or None
+        The allowed range (both or neither), checked by rclpy at start-up and at run time.
+    read_only : bool
+        True: set at start-up only; False: may be changed while the node runs.
+    constraints : str
+        The allowed values in words, when not a range.
+    """
+
+    name: str
+    default: Any
+    description: str
+    low: float | None = None
+    high: float | None = None
+    read_only: bool = False
+    constraints: str = ""
+
+
+def declare_all(node: Node, table: Sequence[ParameterSpec]) -> dict[str, Any]:
+    """Declare every parameter of ``table``, in its order; returns name -> value (after overrides)."""
+    return {
+        spec.name: declare(
+            node,
+            spec.name,
+            spec.default,
+            spec.description,
+            low=spec.low,
+            high=spec.high,
+            read_only=spec.read_only,
+            constraints=spec.constraints,
+        )
+        for spec in table
+    }
 
 
 def rejected(reason: str) -> SetParametersResult:

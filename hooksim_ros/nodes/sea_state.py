@@ -31,8 +31,9 @@ from hooksim_ros.common import (
     STREAM_QOS,
     WARN,
     WORLD_FRAME,
+    ParameterSpec,
     accepted,
-    declare,
+    declare_all,
     diagnostic_array,
     diagnostic_status,
     now_s,
@@ -53,60 +54,47 @@ RADAR_PARAMETERS = {
     "dropout_probability": ("dropout_probability", 1.0),
 }
 
+PARAMETERS = (
+    ParameterSpec(
+        "source",
+        "scenario",
+        "'scenario' (the scenario parameter) or 'simulator' (sea_state/true)",
+        read_only=True,
+        constraints="'scenario' or 'simulator'",
+    ),
+    ParameterSpec(
+        "scenario", "demo", "'demo' (built in: two hours, weather building up) or a CSV file", read_only=True
+    ),
+    ParameterSpec("scenario_start_s", 0.0, "scenario time at start-up [s]", 0.0, 1e7, read_only=True),
+    ParameterSpec("period_s", 60.0, "time between estimates [s] (node time)", 0.1, 3600.0),
+    ParameterSpec("latency_s", 0.0, "delay from measurement to publication [s]", 0.0, 3600.0),
+    ParameterSpec("hs_noise_fraction", 0.0, "standard deviation of the Hs error / Hs [-]", 0.0, 1.0),
+    ParameterSpec("tp_noise_s", 0.0, "standard deviation of the Tp error [s]", 0.0, 5.0),
+    ParameterSpec("direction_noise_deg", 0.0, "standard deviation of the direction error [deg]", 0.0, 90.0),
+    ParameterSpec("hs_bias_m", 0.0, "Hs bias [m]", -5.0, 5.0),
+    ParameterSpec("tp_bias_s", 0.0, "Tp bias [s]", -5.0, 5.0),
+    ParameterSpec("direction_bias_deg", 0.0, "direction bias [deg]", -180.0, 180.0),
+    ParameterSpec("dropout_probability", 0.0, "probability that an estimate is lost [-]", 0.0, 1.0),
+    ParameterSpec("seed", 0, "seed of the measurement errors", 0, 2**31 - 1, read_only=True),
+    ParameterSpec("frame_id", WORLD_FRAME, "ENU frame of the direction", read_only=True),
+)
+
 
 class SeaStateSource(Node):
     """Wave-radar-like sea-state estimates from a scenario or from the true sea state."""
 
     def __init__(self) -> None:
         super().__init__("sea_state_source")
-        self.source = declare(
-            self,
-            "source",
-            "scenario",
-            "'scenario' (the scenario parameter) or 'simulator' (sea_state/true)",
-            read_only=True,
-            constraints="'scenario' or 'simulator'",
-        )
+        p = declare_all(self, PARAMETERS)
+        self.source = p["source"]
         if self.source not in ("scenario", "simulator"):
             raise InputError(f"parameter source must be 'scenario' or 'simulator', got {self.source!r}")
-        scenario_name = declare(
-            self,
-            "scenario",
-            "demo",
-            "'demo' (built in: two hours, weather building up) or a CSV file",
-            read_only=True,
-        )
-        self.scenario_start_s = declare(
-            self, "scenario_start_s", 0.0, "scenario time at start-up [s]", low=0.0, high=1e7, read_only=True
-        )
-        self.period_s = declare(
-            self, "period_s", 60.0, "time between estimates [s] (node time)", low=0.1, high=3600.0
-        )
-        latency = declare(
-            self, "latency_s", 0.0, "delay from measurement to publication [s]", low=0.0, high=3600.0
-        )
-        declare(
-            self, "hs_noise_fraction", 0.0, "standard deviation of the Hs error / Hs [-]", low=0.0, high=1.0
-        )
-        declare(self, "tp_noise_s", 0.0, "standard deviation of the Tp error [s]", low=0.0, high=5.0)
-        declare(
-            self,
-            "direction_noise_deg",
-            0.0,
-            "standard deviation of the direction error [deg]",
-            low=0.0,
-            high=90.0,
-        )
-        declare(self, "hs_bias_m", 0.0, "Hs bias [m]", low=-5.0, high=5.0)
-        declare(self, "tp_bias_s", 0.0, "Tp bias [s]", low=-5.0, high=5.0)
-        declare(self, "direction_bias_deg", 0.0, "direction bias [deg]", low=-180.0, high=180.0)
-        declare(
-            self, "dropout_probability", 0.0, "probability that an estimate is lost [-]", low=0.0, high=1.0
-        )
-        seed = declare(
-            self, "seed", 0, "seed of the measurement errors", low=0, high=2**31 - 1, read_only=True
-        )
-        self.frame_id = declare(self, "frame_id", WORLD_FRAME, "ENU frame of the direction", read_only=True)
+        scenario_name = p["scenario"]
+        self.scenario_start_s = p["scenario_start_s"]
+        self.period_s = p["period_s"]
+        latency = p["latency_s"]
+        seed = p["seed"]
+        self.frame_id = p["frame_id"]
 
         self.scenario = load_scenario(scenario_name) if self.source == "scenario" else None
         self.radar = self._radar_model({})
