@@ -172,7 +172,8 @@ def _function(name, args, outputs, doc):
     replacements, reduced = sp.cse(outputs, symbols=sp.numbered_symbols("c"), optimizations="basic")
     printer = _KernelPrinter({"fully_qualified_modules": True, "standard": "python3"})
     decorator = "@njit(cache=True, inline='always', error_model='numpy')"  # no ZeroDivisionError branch: SIMD
-    lines = ["", "", decorator, f"def {name}({', '.join(args)}):"]
+    signature = ", ".join(f"{arg}: float" for arg in args)
+    lines = ["", "", decorator, f"def {name}({signature}) -> tuple[float, ...]:"]
     lines.append(f'    """{doc}"""')
     for sym, val in replacements:
         lines.append(f"    {sym} = {printer.doprint(val)}")

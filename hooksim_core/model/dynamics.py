@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+import numpy.typing as npt
 from numba import njit, prange
 from scipy.interpolate import CubicSpline
 
@@ -105,8 +106,8 @@ class CoupledModel:
     vessel, lift : the descriptions it was built from.
     """
 
-    params: np.ndarray
-    lever_table_m: np.ndarray
+    params: npt.NDArray[np.float64]
+    lever_table_m: npt.NDArray[np.float64]
     vessel: Vessel
     lift: Lift
 
@@ -115,7 +116,9 @@ class CoupledModel:
         return self.lift.load_mass_kg > 0.0
 
 
-def calm_water_lever_table(vessel: Vessel, heel_step_rad: float = CALM_WATER_HEEL_STEP_RAD) -> np.ndarray:
+def calm_water_lever_table(
+    vessel: Vessel, heel_step_rad: float = CALM_WATER_HEEL_STEP_RAD
+) -> npt.NDArray[np.float64]:
     """Resample the vessel's GZ table on a uniform heel grid for the kernel.
 
     A cubic spline through the odd extension of the table (h(-phi) = -h(phi)), so the curve has no
@@ -138,7 +141,7 @@ def calm_water_lever_table(vessel: Vessel, heel_step_rad: float = CALM_WATER_HEE
 def build_model(
     vessel: Vessel,
     lift: Lift,
-    lever_table_m: np.ndarray | None = None,
+    lever_table_m: npt.NDArray[np.float64] | None = None,
     heel_step_rad: float = CALM_WATER_HEEL_STEP_RAD,
     wave_height_step_m: float = 1.0,
     wave_crest_step_m: float = 1.0,
@@ -199,7 +202,7 @@ _FAST = {"contract", "reassoc", "arcp", "nsz"}
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _cell(value, inverse_step, n):
+def _cell(value: float, inverse_step: float, n: int) -> tuple[int, float]:
     """Cell index i (0 <= i <= n - 2) and fraction in [0, 1] on a clamped uniform grid of n >= 2 points."""
     u = max(value * inverse_step, 0.0)
     i = min(int(u), n - 2)
@@ -207,7 +210,14 @@ def _cell(value, inverse_step, n):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lever_in_waves(fi, i, wave_height, wave_crest, table, p):
+def _lever_in_waves(
+    fi: float,
+    i: int,
+    wave_height: float,
+    wave_crest: float,
+    table: npt.NDArray[np.float64],
+    p: npt.NDArray[np.float64],
+) -> float:
     """Bilinear in (wave height, crest position) of the heel-interpolated table.
 
     Unsigned indices (no wrap-around checks) and no integer division: this sits in the innermost loop,
@@ -231,7 +241,13 @@ def _lever_in_waves(fi, i, wave_height, wave_crest, table, p):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def righting_lever(phi, wave_height, wave_crest, table, p):
+def righting_lever(
+    phi: float,
+    wave_height: float,
+    wave_crest: float,
+    table: npt.NDArray[np.float64],
+    p: npt.NDArray[np.float64],
+) -> float:
     """h(phi, H, x_crest) [m], interpolated in the table; odd in phi; crest periodic over the table.
 
     Linear in heel, bilinear in (wave height, crest position); a table with one height and one crest
@@ -247,9 +263,10 @@ def righting_lever(phi, wave_height, wave_crest, table, p):
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
 def accelerations(
-    phi, alpha, beta, dphi, dalpha, dbeta,
-    pitch, yaw, dpitch, dyaw, ddpitch, ddyaw, ddsurge, ddsway, ddheave, roll_moment, lever, q,
-):  # fmt: skip
+    phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float,
+    pitch: float, yaw: float, dpitch: float, dyaw: float, ddpitch: float, ddyaw: float,
+    ddsurge: float, ddsway: float, ddheave: float, roll_moment: float, lever: float, q: tuple[float, ...],
+) -> tuple[float, float, float]:  # fmt: skip
     """y'' = (phi'', alpha'', beta'') of Eq. 11 with the roll moments of Eq. 13-19 and tugger damping.
 
     ``lever`` is h [m] at this heel and wave; ``q`` the parameter tuple of ``_parameter_tuple``.
@@ -273,13 +290,13 @@ def accelerations(
 
 
 @njit(cache=True, inline="always")
-def _parameter_tuple(p):
+def _parameter_tuple(p: npt.NDArray[np.float64]) -> tuple[float, ...]:
     return (p[P_XST], p[P_YST], p[P_ZST], p[P_L], p[P_M], p[P_IXX], p[P_IXY], p[P_IXZ], p[P_G],
             p[P_MS], p[P_DL], p[P_DQ], p[P_TUGGER])  # fmt: skip
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _lane_inputs(src, j, i, scale):
+def _lane_inputs(src: npt.NDArray[np.float64], j: int, i: int, scale: float) -> tuple[float, ...]:
     """The N_INPUTS inputs of realisation i at sample j, scaled (all but the crest position)."""
     return (
         src[j, 0, i] * scale, src[j, 1, i] * scale, src[j, 2, i] * scale, src[j, 3, i] * scale,
@@ -291,7 +308,11 @@ def _lane_inputs(src, j, i, scale):
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _stage(ys, src, j, r0, sc, q, table, p, lever, k):
+def _stage(
+    ys: npt.NDArray[np.float64], src: npt.NDArray[np.float64], j: int, r0: int, sc: npt.NDArray[np.float64],
+    q: tuple[float, ...], table: npt.NDArray[np.float64], p: npt.NDArray[np.float64],
+    lever: npt.NDArray[np.float64], k: npt.NDArray[np.float64],
+) -> None:  # fmt: skip
     """Accelerations k (3, BLOCK) of the stage states ys (6, BLOCK), inputs src[j, :, r0 : r0 + BLOCK]
     scaled per lane by sc (BLOCK,) (all channels but the crest position, which does not scale)."""
     for r in range(BLOCK):  # table look-ups (gathers) stay scalar, out of the vector loop
@@ -312,7 +333,16 @@ def _stage(ys, src, j, r0, sc, q, table, p, lever, k):
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _node_outputs(y, k, src, j, r0, sc, p, o):
+def _node_outputs(
+    y: npt.NDArray[np.float64],
+    k: npt.NDArray[np.float64],
+    src: npt.NDArray[np.float64],
+    j: int,
+    r0: int,
+    sc: npt.NDArray[np.float64],
+    p: npt.NDArray[np.float64],
+    o: npt.NDArray[np.float64],
+) -> None:
     """Output channels o (N_OUTPUTS, BLOCK) at a node from the state y, accelerations k and the inputs
     src[j, :, r0 : r0 + BLOCK] scaled per lane by sc."""
     xst, yst, zst, rope, m, g = p[P_XST], p[P_YST], p[P_ZST], p[P_L], p[P_M], p[P_G]
@@ -350,7 +380,7 @@ def _node_outputs(y, k, src, j, r0, sc, p, o):
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _accumulate(o, s):
+def _accumulate(o: npt.NDArray[np.float64], s: npt.NDArray[np.float64]) -> None:
     """Running sums, sums of squares and maxima s (N_STATS, BLOCK) of the node outputs o."""
     for c in range(3):  # loops over r innermost: they vectorise across realisations
         for r in range(BLOCK):
@@ -371,7 +401,15 @@ def _accumulate(o, s):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _gather_step(series, rows, r0, n_active, j, first, pad):
+def _gather_step(
+    series: npt.NDArray[np.float64],
+    rows: npt.NDArray[np.int64],
+    r0: int,
+    n_active: int,
+    j: int,
+    first: bool,
+    pad: npt.NDArray[np.float64],
+) -> None:
     """The samples j .. j + 2 of lanes r0 .. r0 + n_active - 1 into pad (3, N_INPUTS, BLOCK) from their rows
     of ``series`` (n_rows, N_INPUTS, n_samples); after the first step sample j is the last step's j + 2."""
     k0 = 0 if first else 1
@@ -388,9 +426,12 @@ def _gather_step(series, rows, r0, n_active, j, first, pad):
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _integrate_block(
-    states, inputs, rows, j0, n_steps, scale, r0, dt, p, table, out, out_every, stats, record, accumulate,
-    status, fail,
-):  # fmt: skip
+    states: npt.NDArray[np.float64], inputs: npt.NDArray[np.float64], rows: npt.NDArray[np.int64], j0: int,
+    n_steps: int, scale: npt.NDArray[np.float64], r0: int, dt: float, p: npt.NDArray[np.float64],
+    table: npt.NDArray[np.float64], out: npt.NDArray[np.float64], out_every: int,
+    stats: npt.NDArray[np.float64], record: bool, accumulate: bool, status: npt.NDArray[np.int32],
+    fail: npt.NDArray[np.int64],
+) -> None:  # fmt: skip
     """Advance realisations r0 .. r0 + BLOCK - 1 (those that exist) by n_steps, RK4.  Inputs: the chunk
     ``inputs`` (2 n_steps + 1, N_INPUTS, n_real), or, when ``rows`` is not empty, lane r reads row rows[r]
     of the series ``inputs`` (n_rows, N_INPUTS, n_samples) from sample j0 on."""
@@ -483,9 +524,12 @@ def _integrate_block(
 
 @njit(cache=True, parallel=True)
 def _integrate_batch(
-    states, inputs, rows, j0, n_steps, scale, dt, p, table, out, out_every, stats, record, accumulate,
-    status, fail,
-):  # fmt: skip
+    states: npt.NDArray[np.float64], inputs: npt.NDArray[np.float64], rows: npt.NDArray[np.int64], j0: int,
+    n_steps: int, scale: npt.NDArray[np.float64], dt: float, p: npt.NDArray[np.float64],
+    table: npt.NDArray[np.float64], out: npt.NDArray[np.float64], out_every: int,
+    stats: npt.NDArray[np.float64], record: bool, accumulate: bool, status: npt.NDArray[np.int32],
+    fail: npt.NDArray[np.int64],
+) -> None:  # fmt: skip
     n_blocks = (states.shape[0] + BLOCK - 1) // BLOCK
     for b in prange(n_blocks):
         _integrate_block(
@@ -515,14 +559,14 @@ class BatchState:
         Time at which a realisation diverged (NaN while it is fine).
     """
 
-    y: np.ndarray
+    y: npt.NDArray[np.float64]
     time_s: float
-    stats: np.ndarray
-    status: np.ndarray
-    failed_at_s: np.ndarray
+    stats: npt.NDArray[np.float64]
+    status: npt.NDArray[np.int32]
+    failed_at_s: npt.NDArray[np.float64]
 
     @classmethod
-    def start(cls, y0: np.ndarray, time_s: float = 0.0) -> BatchState:
+    def start(cls, y0: npt.NDArray[np.float64], time_s: float = 0.0) -> BatchState:
         y = np.array(y0, dtype=np.float64, order="C", ndmin=2)
         if y.shape[1] != 6:
             raise InputError(f"initial state must have shape (n_realisations, 6), got {y.shape}")
@@ -550,15 +594,15 @@ class BatchState:
 
 def integrate(
     model: CoupledModel,
-    inputs: np.ndarray,
+    inputs: npt.NDArray[np.float64],
     dt_s: float,
     state: BatchState,
     record: bool = True,
     accumulate: bool = False,
     output_every: int = 1,
     threads: int | None = None,
-    input_scale: np.ndarray | None = None,
-) -> np.ndarray | None:
+    input_scale: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64] | None:
     """Advance a batch by one chunk with fixed-step RK4; ``state`` is updated in place.
 
     Parameters
@@ -602,8 +646,8 @@ def integrate(
 
 def integrate_rows(
     model: CoupledModel,
-    series: np.ndarray,
-    rows: np.ndarray,
+    series: npt.NDArray[np.float64],
+    rows: npt.NDArray[np.int64],
     start: int,
     n_steps: int,
     dt_s: float,
@@ -612,8 +656,8 @@ def integrate_rows(
     accumulate: bool = False,
     output_every: int = 1,
     threads: int | None = None,
-    input_scale: np.ndarray | None = None,
-) -> np.ndarray | None:
+    input_scale: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64] | None:
     """:func:`integrate` reading each realisation's inputs from its own row of a store of input series.
 
     The kernel gathers a step's samples itself, so that long runs need no chunks in the integrate()
@@ -653,8 +697,10 @@ def integrate_rows(
 
 
 def _launch(
-    model, inputs, rows, j0, n_steps, dt_s, state, record, accumulate, output_every, threads, input_scale
-):
+    model: CoupledModel, inputs: npt.NDArray[np.float64], rows: npt.NDArray[np.int64], j0: int, n_steps: int,
+    dt_s: float, state: BatchState, record: bool, accumulate: bool, output_every: int, threads: int | None,
+    input_scale: npt.NDArray[np.float64] | None,
+) -> npt.NDArray[np.float64] | None:  # fmt: skip
     """Check the common arguments, run the kernel, update ``state``'s time and failure times."""
     if not dt_s > 0.0:
         raise InputError(f"time step must be > 0 s, got {dt_s}")
@@ -671,10 +717,9 @@ def _launch(
     fail = np.full(state.n_realisations, -1, np.int64)
     previous = numba.get_num_threads()
     # No more threads than blocks of lanes: a parallel launch for one block costs more than it saves.
-    wanted = numba.config.NUMBA_NUM_THREADS if threads is None else int(threads)
-    numba.set_num_threads(
-        max(1, min(wanted, numba.config.NUMBA_NUM_THREADS, -(-state.n_realisations // BLOCK)))
-    )
+    available: int = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at run time by config
+    wanted = available if threads is None else int(threads)
+    numba.set_num_threads(max(1, min(wanted, available, -(-state.n_realisations // BLOCK))))
     try:
         _integrate_batch(
             state.y, inputs, rows, j0, n_steps, input_scale, float(dt_s), model.params, model.lever_table_m,
@@ -688,7 +733,9 @@ def _launch(
     return out if record else None
 
 
-def accelerations_py(model: CoupledModel, y: np.ndarray, u: np.ndarray | None = None) -> np.ndarray:
+def accelerations_py(
+    model: CoupledModel, y: npt.NDArray[np.float64], u: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """y'' (3,) for one state (6,) and one input sample (N_INPUTS,) (default: calm water, ship at rest)."""
     u = np.zeros(N_INPUTS) if u is None else np.asarray(u, dtype=np.float64)
     return np.array(
@@ -697,7 +744,12 @@ def accelerations_py(model: CoupledModel, y: np.ndarray, u: np.ndarray | None = 
 
 
 @njit(cache=True)
-def _accelerations_scalar(y, u, p, table):
+def _accelerations_scalar(
+    y: npt.NDArray[np.float64],
+    u: npt.NDArray[np.float64],
+    p: npt.NDArray[np.float64],
+    table: npt.NDArray[np.float64],
+) -> tuple[float, float, float]:
     lever = righting_lever(y[0], u[I_WAVE_HEIGHT], u[I_WAVE_CREST], table, p)
     return accelerations(
         y[0], y[1], y[2], y[3], y[4], y[5], u[I_PITCH], u[I_YAW], u[I_DPITCH], u[I_DYAW], u[I_DDPITCH],
@@ -705,7 +757,9 @@ def _accelerations_scalar(y, u, p, table):
     )  # fmt: skip
 
 
-def outputs_py(model: CoupledModel, y: np.ndarray, u: np.ndarray | None = None) -> np.ndarray:
+def outputs_py(
+    model: CoupledModel, y: npt.NDArray[np.float64], u: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """The output row (N_OUTPUTS,) for one state (6,) and one input sample (default: calm, at rest)."""
     u = np.zeros(N_INPUTS) if u is None else np.asarray(u, dtype=np.float64)
     ys = np.zeros((6, BLOCK))

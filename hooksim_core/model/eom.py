@@ -26,28 +26,30 @@ _FAST = {"contract", "reassoc", "arcp", "nsz"}  # no 'nnan'/'ninf': the divergen
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _rx(c, s, v0, v1, v2):
+def _rx(c: float, s: float, v0: float, v1: float, v2: float) -> tuple[float, float, float]:
     """Rx(phi) v with c = cos(phi), s = sin(phi)."""
     return v0, c * v1 - s * v2, s * v1 + c * v2
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _cross(a0, a1, a2, b0, b1, b2):
+def _cross(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> tuple[float, float, float]:
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _w_cross(theta, psi, v0, v1, v2):
+def _w_cross(theta: float, psi: float, v0: float, v1: float, v2: float) -> tuple[float, float, float]:
     """w x v for the small-rotation vector w = (0, theta, psi)."""
     return theta * v2 - psi * v1, psi * v0, -theta * v0
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
 def coupled_terms(
-    phi, alpha, beta, dphi, dalpha, dbeta,
-    pitch, yaw, dpitch, dyaw, ddpitch, ddyaw, ddsurge, ddsway, ddheave,
-    x_st, y_st, z_st, rope, m, I_xx, I_xy, I_xz, g,
-):  # fmt: skip
+    phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float,
+    pitch: float, yaw: float, dpitch: float, dyaw: float, ddpitch: float, ddyaw: float,
+    ddsurge: float, ddsway: float, ddheave: float,
+    x_st: float, y_st: float, z_st: float, rope: float, m: float, I_xx: float, I_xy: float, I_xz: float,
+    g: float,
+) -> tuple[float, ...]:  # fmt: skip
     """Mass matrix M (row-major, 9 values) and f = q - k (3 values); see eom_generated.coupled_terms."""
     cp, sp = cos_small(phi), sin_small(phi)
     ca, sa = cos_small(alpha), sin_small(alpha)
@@ -118,10 +120,13 @@ def coupled_terms(
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
 def load_motion(
-    phi, alpha, beta, dphi, dalpha, dbeta, ddphi, ddalpha, ddbeta,
-    surge, sway, heave, pitch, yaw, dsurge, dsway, dheave, dpitch, dyaw,
-    ddpitch, ddyaw, ddsurge, ddsway, ddheave, x_st, y_st, z_st, rope,
-):  # fmt: skip
+    phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float,
+    ddphi: float, ddalpha: float, ddbeta: float,
+    surge: float, sway: float, heave: float, pitch: float, yaw: float,
+    dsurge: float, dsway: float, dheave: float, dpitch: float, dyaw: float,
+    ddpitch: float, ddyaw: float, ddsurge: float, ddsway: float, ddheave: float,
+    x_st: float, y_st: float, z_st: float, rope: float,
+) -> tuple[float, ...]:  # fmt: skip
     """Load position, velocity and acceleration in the earth frame, and its position and velocity relative
     to the ship (ship frame, from the CG): 15 values [m, m/s, m/s^2]; see ``eom_generated.load_kinematics``
     and ``eom_generated.load_acceleration_earth``, which this equals."""
@@ -161,7 +166,9 @@ def load_motion(
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def earth_to_ship(v0, v1, v2, phi, pitch, yaw):
+def earth_to_ship(
+    v0: float, v1: float, v2: float, phi: float, pitch: float, yaw: float
+) -> tuple[float, float, float]:
     """R_ES^T v = Rx(phi)^T (v - w x v), linearised in pitch and yaw; see ``eom_generated.earth_to_ship``."""
     c, s = cos_small(phi), sin_small(phi)
     w0, w1, w2 = _w_cross(pitch, yaw, v0, v1, v2)

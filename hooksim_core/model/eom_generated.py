@@ -13,7 +13,7 @@ from hooksim_core.model.trig import cos_small, sin_small
 
 
 @njit(cache=True, inline='always', error_model='numpy')
-def coupled_terms(phi, alpha, beta, dphi, dalpha, dbeta, pitch, yaw, dpitch, dyaw, ddpitch, ddyaw, ddsurge, ddsway, ddheave, x_st, y_st, z_st, l, m, I_xx, I_xy, I_xz, g):
+def coupled_terms(phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float, pitch: float, yaw: float, dpitch: float, dyaw: float, ddpitch: float, ddyaw: float, ddsurge: float, ddsway: float, ddheave: float, x_st: float, y_st: float, z_st: float, l: float, m: float, I_xx: float, I_xy: float, I_xz: float, g: float) -> tuple[float, ...]:
     """Mass matrix M (row-major, 9 values) and f = q - k (3 values) of Eq. 11 without n_e, n_d, h, B."""
     c0 = sin_small(alpha)
     c1 = c0*l
@@ -142,7 +142,7 @@ def coupled_terms(phi, alpha, beta, dphi, dalpha, dbeta, pitch, yaw, dpitch, dya
 
 
 @njit(cache=True, inline='always', error_model='numpy')
-def load_acceleration_earth(phi, alpha, beta, dphi, dalpha, dbeta, pitch, yaw, dpitch, dyaw, ddpitch, ddyaw, ddsurge, ddsway, ddheave, x_st, y_st, z_st, l, ddphi, ddalpha, ddbeta):
+def load_acceleration_earth(phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float, pitch: float, yaw: float, dpitch: float, dyaw: float, ddpitch: float, ddyaw: float, ddsurge: float, ddsway: float, ddheave: float, x_st: float, y_st: float, z_st: float, l: float, ddphi: float, ddalpha: float, ddbeta: float) -> tuple[float, ...]:
     """Acceleration of the load a_M in the earth frame (3 values) [m/s^2], linearised in x."""
     c0 = sin_small(phi)
     c1 = c0*y_st
@@ -198,7 +198,7 @@ def load_acceleration_earth(phi, alpha, beta, dphi, dalpha, dbeta, pitch, yaw, d
 
 
 @njit(cache=True, inline='always', error_model='numpy')
-def load_kinematics(phi, alpha, beta, dphi, dalpha, dbeta, surge, sway, heave, pitch, yaw, dsurge, dsway, dheave, dpitch, dyaw, x_st, y_st, z_st, l):
+def load_kinematics(phi: float, alpha: float, beta: float, dphi: float, dalpha: float, dbeta: float, surge: float, sway: float, heave: float, pitch: float, yaw: float, dsurge: float, dsway: float, dheave: float, dpitch: float, dyaw: float, x_st: float, y_st: float, z_st: float, l: float) -> tuple[float, ...]:
     """Load position and velocity in the earth frame (Eq. 9), then relative to the crane-carrying ship in the ship frame (position from the CG, velocity seen by an observer on the ship): 12 values [m, m/s]."""
     c0 = sin_small(beta)
     c1 = cos_small(alpha)
@@ -247,7 +247,7 @@ def load_kinematics(phi, alpha, beta, dphi, dalpha, dbeta, surge, sway, heave, p
 
 
 @njit(cache=True, inline='always', error_model='numpy')
-def earth_to_ship(v_x, v_y, v_z, phi, pitch, yaw):
+def earth_to_ship(v_x: float, v_y: float, v_z: float, phi: float, pitch: float, yaw: float) -> tuple[float, ...]:
     """Components in the ship frame of an earth-frame vector (R_ES^T v, linearised in pitch and yaw)."""
     c0 = cos_small(phi)
     c1 = sin_small(phi)

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.model.dynamics import I_ROLL_MOMENT, N_INPUTS, P_DQ, CoupledModel, accelerations_py
 from hooksim_core.model.linear import static_equilibrium
@@ -37,10 +38,10 @@ class Linearisation:
         B_u = d(y'')/du per input channel (``dynamics.INPUT_CHANNELS``) [rad/s^2 per unit].
     """
 
-    equilibrium_rad: np.ndarray
-    stiffness: np.ndarray
-    damping: np.ndarray
-    input_gain: np.ndarray
+    equilibrium_rad: npt.NDArray[np.float64]
+    stiffness: npt.NDArray[np.float64]
+    damping: npt.NDArray[np.float64]
+    input_gain: npt.NDArray[np.float64]
 
 
 def linearise(model: CoupledModel, step: float = 1e-6, moment_step_nm: float = 1e4) -> Linearisation:
@@ -55,7 +56,7 @@ def linearise(model: CoupledModel, step: float = 1e-6, moment_step_nm: float = 1
     base = np.zeros(6)
     base[:3] = y_st
 
-    def derivative(vary_state: int | None, vary_input: int | None) -> np.ndarray:
+    def derivative(vary_state: int | None, vary_input: int | None) -> npt.NDArray[np.float64]:
         plus, minus = base.copy(), base.copy()
         u_plus, u_minus = np.zeros(N_INPUTS), np.zeros(N_INPUTS)
         h = step
@@ -75,7 +76,9 @@ def linearise(model: CoupledModel, step: float = 1e-6, moment_step_nm: float = 1
     return Linearisation(y_st, stiffness, damping, gains)
 
 
-def coupled_response(lin: Linearisation, omega_rad_s: np.ndarray, input_transfer: np.ndarray) -> np.ndarray:
+def coupled_response(
+    lin: Linearisation, omega_rad_s: npt.NDArray[np.float64], input_transfer: npt.NDArray[np.complex128]
+) -> npt.NDArray[np.complex128]:
     """Complex amplitudes of (phi, alpha, beta) for harmonic inputs.
 
     Parameters

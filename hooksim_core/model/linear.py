@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import fsolve
 
 from hooksim_core.errors import HooksimError
@@ -34,16 +35,16 @@ class NaturalModes:
         Amplitudes of (phi, alpha, beta) per mode, scaled to a largest component of 1 [-].
     """
 
-    equilibrium_rad: np.ndarray
-    frequencies_rad_s: np.ndarray
-    mode_shapes: np.ndarray
+    equilibrium_rad: npt.NDArray[np.float64]
+    frequencies_rad_s: npt.NDArray[np.float64]
+    mode_shapes: npt.NDArray[np.float64]
 
 
-def static_equilibrium(model: CoupledModel) -> np.ndarray:
+def static_equilibrium(model: CoupledModel) -> npt.NDArray[np.float64]:
     """(phi, alpha, beta) [rad] at which the calm-water accelerations vanish, ship at rest."""
     n_dof = 3 if model.has_load else 1
 
-    def residual(q: np.ndarray) -> np.ndarray:
+    def residual(q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         y = np.zeros(6)
         y[:n_dof] = q
         return accelerations_py(model, y)[:n_dof]
@@ -58,7 +59,9 @@ def static_equilibrium(model: CoupledModel) -> np.ndarray:
     return y_st
 
 
-def stiffness_jacobian(model: CoupledModel, y_st: np.ndarray, step_rad: float = 1e-6) -> np.ndarray:
+def stiffness_jacobian(
+    model: CoupledModel, y_st: npt.NDArray[np.float64], step_rad: float = 1e-6
+) -> npt.NDArray[np.float64]:
     """d(y'')/dy at the equilibrium, velocities zero, shape (n_dof, n_dof) [1/s^2] (= -M^-1 K)."""
     n_dof = 3 if model.has_load else 1
     jac = np.empty((n_dof, n_dof))
@@ -89,7 +92,7 @@ def natural_modes(model: CoupledModel) -> NaturalModes:
     return NaturalModes(equilibrium_rad=y_st, frequencies_rad_s=omegas, mode_shapes=shapes)
 
 
-def eq22_frequencies(vessel: Vessel, lift: Lift) -> np.ndarray:
+def eq22_frequencies(vessel: Vessel, lift: Lift) -> npt.NDArray[np.float64]:
     """The two coupled roll/transverse-pendulum frequencies of Eq. 22 [rad/s], ascending.
 
     For a symmetric ship with the crane tip on the centreline plane (x_st = y_st = 0), linear lever GM:

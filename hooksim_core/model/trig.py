@@ -18,7 +18,7 @@ _C = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(11))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def sin_small(x):
+def sin_small(x: float) -> float:
     """sin(x) for |x| <= pi/2 to double precision (Horner in x^2)."""
     z = x * x
     p = _S[10]
@@ -28,7 +28,7 @@ def sin_small(x):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def cos_small(x):
+def cos_small(x: float) -> float:
     """cos(x) for |x| <= pi/2 to double precision (Horner in x^2)."""
     z = x * x
     p = _C[10]
