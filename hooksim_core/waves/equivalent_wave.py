@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 from hooksim_core.errors import InputError
@@ -33,7 +34,7 @@ from hooksim_core.model.description import GRAVITY_M_S2
 DEFAULT_STATIONS = 21
 
 
-def centreline_stations(length_m: float, n_stations: int = DEFAULT_STATIONS) -> np.ndarray:
+def centreline_stations(length_m: float, n_stations: int = DEFAULT_STATIONS) -> npt.NDArray[np.float64]:
     """x [m] from the CG of ``n_stations`` stations at the centres of equal segments of [-L/2, L/2]."""
     length = float(length_m)
     if not (math.isfinite(length) and length > 0.0):
@@ -41,10 +42,10 @@ def centreline_stations(length_m: float, n_stations: int = DEFAULT_STATIONS) -> 
     n = int(n_stations)
     if n < 3:
         raise InputError(f"n_stations = {n_stations!r}: the fit of 3 coefficients needs >= 3 stations")
-    return (np.arange(n) + 0.5) * (length / n) - 0.5 * length
+    return (np.arange(n, dtype=np.float64) + 0.5) * (length / n) - 0.5 * length
 
 
-def fit_matrix(x_stations_m, length_m: float) -> np.ndarray:
+def fit_matrix(x_stations_m: npt.ArrayLike, length_m: float) -> npt.NDArray[np.float64]:
     """P (3, n_stations) with (c, a, b) = P zeta: the least-squares fit of c + a cos(k_L x) + b sin(k_L x).
 
     Raises InputError when the stations cannot determine a and b (fewer than 3 distinct phases of k_L x).
@@ -71,7 +72,7 @@ _MOREBITS = 6.123233995736765886130e-17  # pi/4 - its float64 value, as Cephes a
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def atan2(y, x):
+def atan2(y: float, x: float) -> float:
     """atan2(y, x) [rad] in [-pi, pi], within 2 ulp of the C library's, branch-free so that loops over it
     vectorise (ten times faster than libm for the 10^7 crest positions of a batch).  No fastmath: the same
     bits wherever it is inlined."""
@@ -92,7 +93,7 @@ def atan2(y, x):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def crest_point(a, b, length):
+def crest_point(a: float, b: float, length: float) -> float:
     """x_c in [0, L) [m] of one pair of fit coefficients a, b [m] for a ship of length L [m]."""
     crest = atan2(b, a) * (length / (2.0 * math.pi))  # in [-L/2, L/2]
     crest = crest + length if crest < 0.0 else crest
@@ -100,26 +101,34 @@ def crest_point(a, b, length):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def height_point(a, b):
+def height_point(a: float, b: float) -> float:
     """H = 2 sqrt(a^2 + b^2) [m] of one pair of fit coefficients a, b [m]."""
     return 2.0 * math.sqrt(a * a + b * b)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def height_crest_point(a, b, length):
+def height_crest_point(a: float, b: float, length: float) -> tuple[float, float]:
     """(H, x_c) [m] of one pair of fit coefficients a, b [m] for a ship of length L [m]."""
     return height_point(a, b), crest_point(a, b, length)
 
 
 @njit(cache=True, error_model="numpy")
-def _height_and_crest_many(a, b, length, height, crest):
+def _height_and_crest_many(
+    a: npt.NDArray[np.float64],
+    b: npt.NDArray[np.float64],
+    length: float,
+    height: npt.NDArray[np.float64],
+    crest: npt.NDArray[np.float64],
+) -> None:
     for i in range(a.shape[0]):  # two loops without tuples: both vectorise
         height[i] = height_point(a[i], b[i])
     for i in range(a.shape[0]):
         crest[i] = crest_point(a[i], b[i], length)
 
 
-def height_and_crest(a, b, length_m: float) -> tuple[np.ndarray, np.ndarray]:
+def height_and_crest(
+    a: npt.ArrayLike, b: npt.ArrayLike, length_m: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """H = 2 sqrt(a^2 + b^2) [m] and x_c = atan2(b, a) / k_L mod L in [0, L) [m] from the fit coefficients
     (any shape, broadcast together)."""
     a, b = np.broadcast_arrays(np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64))
@@ -129,7 +138,9 @@ def height_and_crest(a, b, length_m: float) -> tuple[np.ndarray, np.ndarray]:
     return height.reshape(a.shape), crest.reshape(a.shape)
 
 
-def fit_equivalent_wave(elevation_m, x_stations_m, length_m: float) -> tuple[np.ndarray, np.ndarray]:
+def fit_equivalent_wave(
+    elevation_m: npt.ArrayLike, x_stations_m: npt.ArrayLike, length_m: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Fit the equivalent wave to elevations along the centreline.
 
     Parameters
@@ -158,7 +169,9 @@ def fit_equivalent_wave(elevation_m, x_stations_m, length_m: float) -> tuple[np.
     return height_and_crest(coefficients[..., 1], coefficients[..., 2], length_m)
 
 
-def coefficient_transfer(omega, direction_rad, x_stations_m, length_m: float) -> np.ndarray:
+def coefficient_transfer(
+    omega: npt.ArrayLike, direction_rad: npt.ArrayLike, x_stations_m: npt.ArrayLike, length_m: float
+) -> npt.NDArray[np.complex128]:
     """Transfer functions of the fit coefficients (a, b) relative to the elevation at the CG.
 
     G(omega, theta) = P[1:3] exp(i k x cos theta), k = omega^2 / g: a wave component A e^{-i omega t} at the

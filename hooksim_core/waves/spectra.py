@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 from scipy import integrate, optimize
 
 from hooksim_core.errors import InputError
@@ -46,7 +47,7 @@ def _check_positive(name: str, value: float, unit: str) -> float:
     return value
 
 
-def _omega_array(omega) -> np.ndarray:
+def _omega_array(omega: npt.ArrayLike) -> npt.NDArray[np.float64]:
     w = np.asarray(omega, dtype=np.float64)
     if not np.all(np.isfinite(w)) or np.any(w < 0.0):
         raise InputError("omega must be finite and >= 0 [rad/s]")
@@ -90,7 +91,7 @@ def _check_gamma(gamma: float) -> float:
     return gamma
 
 
-def _shape(nu: np.ndarray, gamma: float) -> np.ndarray:
+def _shape(nu: npt.NDArray[np.float64], gamma: float) -> npt.NDArray[np.float64]:
     """Un-normalised dimensionless JONSWAP shape s(nu), nu = omega / omega_p (PM for gamma = 1)."""
     s = np.zeros_like(nu)
     pos = nu > 0.0
@@ -103,7 +104,7 @@ def _shape(nu: np.ndarray, gamma: float) -> np.ndarray:
 
 
 def _dimensionless_moment_raw(n: int, gamma: float) -> float:
-    def f(v):
+    def f(v: float) -> float:
         return v**n * float(_shape(np.array([v]), gamma)[0])
 
     # split at the peak (kink of sigma) and around it; the tail decays like nu^(n-5)
@@ -151,7 +152,9 @@ def _resolve_gamma(gamma: float | None, hs: float | None, tp: float) -> float:
     return jonswap_gamma_dnv(hs, tp)
 
 
-def jonswap_spectrum(omega, hs: float, tp: float, gamma: float | None = None) -> np.ndarray:
+def jonswap_spectrum(
+    omega: npt.ArrayLike, hs: float, tp: float, gamma: float | None = None
+) -> npt.NDArray[np.float64]:
     """JONSWAP spectrum, DNV-RP-C205 (2010) sec. 3.5.5.1, normalised so that 4 sqrt(m0) = Hs.
 
     S(omega) = A_gamma (5/16) Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega/omega_p)^-4)
@@ -181,7 +184,7 @@ def jonswap_spectrum(omega, hs: float, tp: float, gamma: float | None = None) ->
     return hs**2 / wp * jonswap_normalisation(g) * _shape(w / wp, g)
 
 
-def pierson_moskowitz_spectrum(omega, hs: float, tp: float) -> np.ndarray:
+def pierson_moskowitz_spectrum(omega: npt.ArrayLike, hs: float, tp: float) -> npt.NDArray[np.float64]:
     """Pierson-Moskowitz spectrum, DNV-RP-C205 (2010) sec. 3.5.5.1 (JONSWAP with gamma = 1).
 
     S(omega) = (5/16) Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega/omega_p)^-4); the same as the ITTC (1978)
@@ -205,7 +208,7 @@ def pierson_moskowitz_spectrum(omega, hs: float, tp: float) -> np.ndarray:
     return jonswap_spectrum(omega, hs, tp, gamma=1.0)
 
 
-def ittc_spectrum(omega, hs: float, t1: float) -> np.ndarray:
+def ittc_spectrum(omega: npt.ArrayLike, hs: float, t1: float) -> npt.NDArray[np.float64]:
     """ITTC (1978) two-parameter spectrum in terms of the mean period T1 = 2 pi m0 / m1.
 
     S(omega) = 173 Hs^2 / (T1^4 omega^5) exp(-691 / (T1^4 omega^4)): the Pierson-Moskowitz shape; here
@@ -232,7 +235,7 @@ def ittc_spectrum(omega, hs: float, t1: float) -> np.ndarray:
 # ------------------------------------------------------------------------------------------- moments, periods
 
 
-def spectral_moment(omega, density, order: int) -> float:
+def spectral_moment(omega: npt.ArrayLike, density: npt.ArrayLike, order: int) -> float:
     """m_n = integral of omega^n S(omega) d omega of a tabulated spectrum (trapezoidal rule).
 
     Parameters
@@ -362,8 +365,8 @@ class SpectrumTable:
         Where it comes from (for messages).
     """
 
-    omega_rad_s: np.ndarray = field(repr=False)
-    density_m2_s_rad: np.ndarray = field(repr=False)
+    omega_rad_s: npt.NDArray[np.float64] = field(repr=False)
+    density_m2_s_rad: npt.NDArray[np.float64] = field(repr=False)
     name: str = "spectrum table"
 
     def __post_init__(self) -> None:
@@ -402,7 +405,7 @@ class SpectrumTable:
         object.__setattr__(self, "omega_rad_s", w)
         object.__setattr__(self, "density_m2_s_rad", s)
 
-    def density(self, omega) -> np.ndarray:
+    def density(self, omega: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """S(omega) [m^2 s/rad], linear between the points, 0 outside."""
         return np.interp(_omega_array(omega), self.omega_rad_s, self.density_m2_s_rad, left=0.0, right=0.0)
 

@@ -34,6 +34,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 from hooksim_core.errors import InputError
@@ -123,7 +124,7 @@ def _threads(threads: int | None) -> int:
 # --------------------------------------------------------------------------------------------- coefficients
 
 
-def _uniform_step(x: np.ndarray) -> float:
+def _uniform_step(x: npt.NDArray[np.float64]) -> float:
     """The spacing of equally spaced stations, NaN otherwise."""
     step = np.diff(x)
     if len(step) and np.allclose(step, step[0], rtol=1e-12, atol=0.0):
@@ -132,7 +133,12 @@ def _uniform_step(x: np.ndarray) -> float:
 
 
 @njit(cache=True, nogil=True, inline="always", error_model="numpy")
-def _component_coefficients(w, theta, amp, grid_w, grid_h, table, p_a, p_b, x, step, h, values):
+def _component_coefficients(
+    w: float, theta: float, amp: complex, grid_w: npt.NDArray[np.float64], grid_h: npt.NDArray[np.float64],
+    table: npt.NDArray[np.complex128], p_a: npt.NDArray[np.float64], p_b: npt.NDArray[np.float64],
+    x: npt.NDArray[np.float64], step: float, h: npt.NDArray[np.complex128],
+    values: npt.NDArray[np.complex128],
+) -> None:  # fmt: skip
     """values (N_SIGNALS,) = the coefficients of one component (frequency w, direction theta, complex
     amplitude amp); h (6, 1) is scratch for the response."""
     interpolate_point(grid_w, grid_h, table, w, theta, h, 0)
@@ -165,7 +171,12 @@ def _component_coefficients(w, theta, amp, grid_w, grid_h, table, p_a, p_b, x, s
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _coefficients_kernel(omega, direction, amplitude, grid_w, grid_h, table, p_a, p_b, x, step, out):
+def _coefficients_kernel(
+    omega: npt.NDArray[np.float64], direction: npt.NDArray[np.float64], amplitude: npt.NDArray[np.complex128],
+    grid_w: npt.NDArray[np.float64], grid_h: npt.NDArray[np.float64], table: npt.NDArray[np.complex128],
+    p_a: npt.NDArray[np.float64], p_b: npt.NDArray[np.float64], x: npt.NDArray[np.float64], step: float,
+    out: npt.NDArray[np.complex128],
+) -> None:  # fmt: skip
     h = np.empty((table.shape[0], 1), dtype=np.complex128)
     values = np.empty(N_SIGNALS, dtype=np.complex128)
     for k in range(omega.shape[0]):
@@ -178,9 +189,12 @@ def _coefficients_kernel(omega, direction, amplitude, grid_w, grid_h, table, p_a
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _spectrum_kernel(
-    omega, direction, amplitude, grid_w, grid_h, table, p_a, p_b, x, step, bins, signals, scale, spectrum,
-    live,
-):  # fmt: skip
+    omega: npt.NDArray[np.float64], direction: npt.NDArray[np.float64], amplitude: npt.NDArray[np.complex128],
+    grid_w: npt.NDArray[np.float64], grid_h: npt.NDArray[np.float64], table: npt.NDArray[np.complex128],
+    p_a: npt.NDArray[np.float64], p_b: npt.NDArray[np.float64], x: npt.NDArray[np.float64], step: float,
+    bins: npt.NDArray[np.int64], signals: npt.NDArray[np.int64], scale: float,
+    spectrum: npt.NDArray[np.complex128], live: npt.NDArray[np.bool_],
+) -> None:  # fmt: skip
     """spectrum[i, bins[k]] += scale conj(C[signals[i], k]) for every component k (repeated bins add up);
     live[i]: signal i has a non-zero coefficient."""
     h = np.empty((table.shape[0], 1), dtype=np.complex128)
@@ -197,8 +211,11 @@ def _spectrum_kernel(
 
 
 def signal_coefficients(
-    response: LinearResponse, components: WaveComponents, length_m: float, x_stations_m=None
-) -> np.ndarray:
+    response: LinearResponse,
+    components: WaveComponents,
+    length_m: float,
+    x_stations_m: npt.ArrayLike | None = None,
+) -> npt.NDArray[np.complex128]:
     """Complex coefficients C (N_SIGNALS, K) with signal(t) = Re{sum_k C[s, k] e^{-i omega_k t}}.
 
     Parameters
@@ -222,7 +239,9 @@ def signal_coefficients(
     return out
 
 
-def _stations(length_m: float, x_stations_m) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+def _stations(
+    length_m: float, x_stations_m: npt.ArrayLike | None
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
     """Equivalent-wave stations x [m] (default 21), rows a and b of their fit matrix, their spacing."""
     x = centreline_stations(length_m) if x_stations_m is None else np.asarray(x_stations_m, dtype=np.float64)
     if x.ndim != 1:
@@ -231,14 +250,16 @@ def _stations(length_m: float, x_stations_m) -> tuple[np.ndarray, np.ndarray, np
 
 
 @lru_cache(maxsize=64)
-def _fit_rows(x_bytes: bytes, length_m: float) -> tuple[np.ndarray, np.ndarray, float]:
+def _fit_rows(
+    x_bytes: bytes, length_m: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
     """Rows a and b of the fit matrix and the station spacing (NaN if uneven), computed once per stations."""
     x = np.frombuffer(x_bytes, dtype=np.float64)
     p = fit_matrix(x, length_m)
     return np.ascontiguousarray(p[1]), np.ascontiguousarray(p[2]), _uniform_step(x)
 
 
-def _check_realisations(realisations) -> np.ndarray:
+def _check_realisations(realisations: npt.ArrayLike) -> npt.NDArray[np.int64]:
     r = np.atleast_1d(np.asarray(realisations))
     if r.ndim != 1 or len(r) == 0 or r.dtype.kind not in "iu" or np.any(r < 0):
         raise InputError(f"realisations must be a non-empty list of integers >= 0, got {realisations!r}")
@@ -246,7 +267,10 @@ def _check_realisations(realisations) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _assemble_kernel(signals, j0, length, out, elevation, with_elevation, r0, r1):
+def _assemble_kernel(
+    signals: npt.NDArray[np.float64], j0: int, length: float, out: npt.NDArray[np.float64],
+    elevation: npt.NDArray[np.float64], with_elevation: bool, r0: int, r1: int,
+) -> None:  # fmt: skip
     """Lanes r0 .. r1 - 1 of ``out`` from ``signals[r, :, j0 :]``.  Lane by lane, signal by signal:
     the reads stream along one series at a time and the chunk being written stays in cache (reading all
     lanes at each time instead touches a page per series and sample)."""
@@ -266,14 +290,14 @@ def _assemble_kernel(signals, j0, length, out, elevation, with_elevation, r0, r1
 
 
 def inputs_from_signals(
-    signals: np.ndarray,
+    signals: npt.NDArray[np.float64],
     length_m: float,
     start: int = 0,
     stop: int | None = None,
     elevation: bool = True,
     threads: int | None = None,
     pool: ThreadPoolExecutor | None = None,
-) -> tuple[np.ndarray, np.ndarray | None]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
     """The integrator's layout from synthesised signals.
 
     Parameters
@@ -335,13 +359,13 @@ def fft_signals(
     length_m: float,
     grid: TimeGrid,
     signals: Sequence[int] = ALL_SIGNALS,
-    x_stations_m=None,
+    x_stations_m: npt.ArrayLike | None = None,
     threads: int | None = None,
-    out: np.ndarray | None = None,
+    out: npt.NDArray[np.float64] | None = None,
     n_realisations: int | None = None,
     pool: ThreadPoolExecutor | None = None,
-    after: Callable[[np.ndarray], None] | None = None,
-) -> np.ndarray:
+    after: Callable[[npt.NDArray[np.float64]], None] | None = None,
+) -> npt.NDArray[np.float64]:
     """Signals of several realisations by inverse real FFT over the whole period of ``grid``.
 
     Parameters
@@ -375,6 +399,8 @@ def fft_signals(
     n_fft = grid.n_fft
     if callable(components):
         make = components
+        if n_realisations is None:
+            raise TypeError("fft_signals: n_realisations is needed when components is a function")
         n_real = int(n_realisations)
     else:
         make = components.__getitem__
@@ -433,7 +459,7 @@ def fft_signals(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _height_and_crest_rows(rows, length):
+def _height_and_crest_rows(rows: npt.NDArray[np.float64], length: float) -> None:
     """In place, rows (N_INPUTS, n) in channel order: the equivalent wave's a, b -> H, x_c [m]."""
     for j in range(rows.shape[1]):
         a = rows[I_WAVE_HEIGHT, j]
@@ -447,12 +473,12 @@ def fft_channel_series(
     components: Sequence[WaveComponents] | Callable[[int], WaveComponents],
     length_m: float,
     grid: TimeGrid,
-    x_stations_m=None,
+    x_stations_m: npt.ArrayLike | None = None,
     threads: int | None = None,
-    out: np.ndarray | None = None,
+    out: npt.NDArray[np.float64] | None = None,
     n_realisations: int | None = None,
     pool: ThreadPoolExecutor | None = None,
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """The integrator's inputs of several realisations as series in channel order, shape
     (n_realisations, N_INPUTS, n_fft): what :func:`~hooksim_core.model.dynamics.integrate_rows` reads.  The
     arguments are those of :func:`fft_signals`; the numbers are those of :func:`inputs_from_signals` to the
@@ -468,9 +494,9 @@ class InputChunk(NamedTuple):
     """One chunk of integrator inputs for one block of realisations (see :func:`iter_input_chunks`)."""
 
     t0_s: float  # time of the first sample [s]
-    inputs: np.ndarray  # (2 m + 1, N_INPUTS, n_block) at t0 + j dt/2, C-contiguous
-    elevation_m: np.ndarray | None  # (2 m + 1, n_block): wave elevation at the CG [m], or None
-    realisations: np.ndarray  # (n_block,) realisation indices of the block's lanes
+    inputs: npt.NDArray[np.float64]  # (2 m + 1, N_INPUTS, n_block) at t0 + j dt/2, C-contiguous
+    elevation_m: npt.NDArray[np.float64] | None  # (2 m + 1, n_block): wave elevation at the CG [m], or None
+    realisations: npt.NDArray[np.int64]  # (n_block,) realisation indices of the block's lanes
     block: int  # 0, 1, ...: keep one integrator BatchState per block
     final: bool  # the block's last chunk
 
@@ -507,7 +533,7 @@ class BatchSynthesis:
         seed: int,
         grid: TimeGrid,
         amplitudes: str = "deterministic",
-        x_stations_m=None,
+        x_stations_m: npt.ArrayLike | None = None,
         tail: float = DEFAULT_TAIL,
         range_threshold: float = DEFAULT_RANGE_THRESHOLD,
     ) -> None:
@@ -528,7 +554,7 @@ class BatchSynthesis:
         density = sea_state.density(self._omega)
         self._base_amplitude = np.sqrt(2.0 * density * grid.d_omega_rad_s)
         check_frequency_range(response, self._omega, density, range_threshold)
-        self._buffer: np.ndarray | None = None
+        self._buffer: npt.NDArray[np.float64] | None = None
 
     def components(self, realisation: int) -> WaveComponents:
         """Realisation ``realisation``'s components (= :func:`hooksim_core.waves.seaway.batch_components`)."""
@@ -538,8 +564,8 @@ class BatchSynthesis:
         )  # fmt: skip
 
     def signals(
-        self, realisations, signals: Sequence[int] = ALL_SIGNALS, threads: int | None = None
-    ) -> np.ndarray:
+        self, realisations: npt.ArrayLike, signals: Sequence[int] = ALL_SIGNALS, threads: int | None = None
+    ) -> npt.NDArray[np.float64]:
         """(n_realisations, len(signals), n_samples) over the whole run (a view into the FFT output)."""
         r = _check_realisations(realisations)
         series = fft_signals(
@@ -555,8 +581,11 @@ class BatchSynthesis:
         return series[:, :, : self.grid.n_samples]
 
     def channel_series(
-        self, realisations, threads: int | None = None, out: np.ndarray | None = None
-    ) -> np.ndarray:
+        self,
+        realisations: npt.ArrayLike,
+        threads: int | None = None,
+        out: npt.NDArray[np.float64] | None = None,
+    ) -> npt.NDArray[np.float64]:
         """The integrator's input series of the realisations in channel order, shape
         (n_realisations, N_INPUTS, n_fft), for :func:`~hooksim_core.model.dynamics.integrate_rows`
         (:func:`fft_channel_series`; samples beyond ``grid.n_samples`` complete the period), into ``out``
@@ -567,18 +596,24 @@ class BatchSynthesis:
             self.x_stations_m, threads, out, n_realisations=len(r),
         )  # fmt: skip
 
-    def elevation(self, realisations, threads: int | None = None) -> np.ndarray:
+    def elevation(self, realisations: npt.ArrayLike, threads: int | None = None) -> npt.NDArray[np.float64]:
         """Wave elevation at the CG [m], shape (n_realisations, n_samples) (one FFT per realisation)."""
         return self.signals(realisations, (S_ELEVATION,), threads)[:, 0, :]
 
-    def inputs(self, realisations, threads: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def inputs(
+        self, realisations: npt.ArrayLike, threads: int | None = None
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """The whole run at once: inputs (n_samples, N_INPUTS, n_realisations) and the elevation at the CG
         (n_samples, n_realisations) [m].  For short runs; long ones use :meth:`iter_chunks`."""
-        return inputs_from_signals(self.signals(realisations, ALL_SIGNALS, threads), self.length_m)
+        inputs, elevation_m = inputs_from_signals(
+            self.signals(realisations, ALL_SIGNALS, threads), self.length_m
+        )
+        assert elevation_m is not None  # asked for (elevation=True)
+        return inputs, elevation_m
 
     def iter_chunks(
         self,
-        realisations,
+        realisations: npt.ArrayLike,
         chunk_s: float = DEFAULT_CHUNK_S,
         block: int = DEFAULT_BLOCK,
         threads: int | None = None,
@@ -612,13 +647,26 @@ class BatchSynthesis:
                 pool.shutdown()
         self._buffer = buffer
 
-    def _chunks(self, r, block, steps, wanted, buffer, pool, elevation) -> Iterator[InputChunk]:
+    def _chunks(
+        self,
+        r: npt.NDArray[np.int64],
+        block: int,
+        steps: int,
+        wanted: Sequence[int],
+        buffer: npt.NDArray[np.float64],
+        pool: ThreadPoolExecutor | None,
+        elevation: bool,
+    ) -> Iterator[InputChunk]:
         n_steps = self.grid.n_steps
         for b, start in enumerate(range(0, len(r), block)):
             lanes = r[start : start + block]
+
+            def lane_components(lane: int, lanes: npt.NDArray[np.int64] = lanes) -> WaveComponents:
+                return self.components(lanes[lane])
+
             series = fft_signals(
                 self.response,
-                lambda lane, lanes=lanes: self.components(lanes[lane]),
+                lane_components,
                 self.length_m,
                 self.grid,
                 wanted,
@@ -641,7 +689,7 @@ def iter_input_chunks(
     sea_state: SeaState,
     length_m: float,
     seed: int,
-    realisations,
+    realisations: npt.ArrayLike,
     duration_s: float,
     dt_s: float = DEFAULT_DT_S,
     chunk_s: float = DEFAULT_CHUNK_S,
@@ -690,7 +738,7 @@ class StreamingSynthesis:
         response: LinearResponse,
         components: Sequence[WaveComponents],
         length_m: float,
-        x_stations_m=None,
+        x_stations_m: npt.ArrayLike | None = None,
     ) -> None:
         if len(components) == 0:
             raise InputError("StreamingSynthesis needs at least one realisation's components")
@@ -709,7 +757,7 @@ class StreamingSynthesis:
         sea_state: SeaState,
         length_m: float,
         seed: int,
-        realisations,
+        realisations: npt.ArrayLike,
         n_components: int = DEFAULT_STREAMING_COMPONENTS,
         amplitudes: str = "deterministic",
         uniform_fraction: float = DEFAULT_UNIFORM_FRACTION,
@@ -730,7 +778,7 @@ class StreamingSynthesis:
     def n_realisations(self) -> int:
         return self.omega_rad_s.shape[0]
 
-    def signals(self, t_s) -> np.ndarray:
+    def signals(self, t_s: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Signals at times t [s], shape (n_t, N_SIGNALS, n_realisations) (:data:`SIGNALS` order)."""
         t = np.atleast_1d(np.asarray(t_s, dtype=np.float64))
         if t.ndim != 1 or not np.all(np.isfinite(t)):
@@ -743,7 +791,10 @@ class StreamingSynthesis:
             out[:, :, r] = np.cos(phase) @ c.real.T + np.sin(phase) @ c.imag.T
         return out
 
-    def evaluate(self, t_s) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(self, t_s: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Integrator inputs (n_t, N_INPUTS, n_realisations) and elevation at the CG (n_t, n_realisations)
         [m] at times t [s]."""
-        return inputs_from_signals(np.ascontiguousarray(self.signals(t_s).transpose(2, 1, 0)), self.length_m)
+        signals = np.ascontiguousarray(self.signals(t_s).transpose(2, 1, 0))
+        inputs, elevation_m = inputs_from_signals(signals, self.length_m)
+        assert elevation_m is not None  # asked for (elevation=True)
+        return inputs, elevation_m
