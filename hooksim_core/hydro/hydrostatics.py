@@ -35,6 +35,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.hydro.hull import Hull
@@ -53,7 +54,7 @@ _MOMENT_RTOL = 1.0e-10
 # --------------------------------------------------------------------------------------------------------
 
 
-def station_weights(x_m: np.ndarray) -> np.ndarray:
+def station_weights(x_m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Quadrature weights q (n_st,) with sum(q f(x)) = integral of f over [x_0, x_n] [m].
 
     Composite Simpson rule on uneven stations (exact for quadratics on every pair of intervals); an odd last
@@ -81,26 +82,31 @@ def station_weights(x_m: np.ndarray) -> np.ndarray:
     return q
 
 
-def _edges(hull: Hull) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _edges(hull: Hull) -> tuple[npt.NDArray[np.float64], ...]:
     """Edge end points y0, z0, y1, z1, each (n_st, n_edges) [m]."""
     p = hull.polygons_yz_m
     return p[:, :-1, 0], p[:, :-1, 1], p[:, 1:, 0], p[:, 1:, 1]
 
 
-def _rotate(y: np.ndarray, z: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _rotate(
+    y: npt.NDArray[np.float64],
+    z: npt.NDArray[np.float64],
+    cos: npt.NDArray[np.float64],
+    sin: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """(u, v) = earth horizontal (to port when upright) and earth vertical in the heeled section plane."""
     return y * cos - z * sin, y * sin + z * cos
 
 
 def _clipped_integrals(
-    u0: np.ndarray,
-    v0: np.ndarray,
-    u1: np.ndarray,
-    v1: np.ndarray,
-    w: np.ndarray,
+    u0: npt.NDArray[np.float64],
+    v0: npt.NDArray[np.float64],
+    u1: npt.NDArray[np.float64],
+    v1: npt.NDArray[np.float64],
+    w: npt.NDArray[np.float64],
     moments: tuple[str, ...] = ("mu", "mv"),
     waterline_moments: bool = False,
-) -> dict[str, np.ndarray]:
+) -> dict[str, npt.NDArray[np.float64]]:
     """Integrals over each section polygon below the line v = w (the last axis runs over the edges).
 
     Parameters
@@ -329,17 +335,17 @@ def floating_condition(
 
 @dataclass(frozen=True)
 class _Balanced:
-    lever_m: np.ndarray  # (C,) righting lever h about the CG [m]
-    level_m: np.ndarray  # (C,) waterline level s at the CG's station in the heeled plane [m]
-    trim: np.ndarray  # (C,) waterline slope tau = tan(theta) (positive = bow down) [-]
-    waterline_m: np.ndarray  # (C, n_st) waterline level w at each station [m]
+    lever_m: npt.NDArray[np.float64]  # (C,) righting lever h about the CG [m]
+    level_m: npt.NDArray[np.float64]  # (C,) waterline level s at the CG's station in the heeled plane [m]
+    trim: npt.NDArray[np.float64]  # (C,) waterline slope tau = tan(theta) (positive = bow down) [-]
+    waterline_m: npt.NDArray[np.float64]  # (C, n_st) waterline level w at each station [m]
 
 
 def _balance(
     hull: Hull,
     condition: FloatingCondition,
-    heel_rad: np.ndarray,
-    zeta_m: np.ndarray,
+    heel_rad: npt.NDArray[np.float64],
+    zeta_m: npt.NDArray[np.float64],
     free_trim: bool,
     density_kg_m3: float,
 ) -> _Balanced:
@@ -438,16 +444,16 @@ class GZCurve:
     condition : FloatingCondition
     """
 
-    heel_rad: np.ndarray = field(repr=False)
-    gz_m: np.ndarray = field(repr=False)
-    sinkage_m: np.ndarray = field(repr=False)
-    trim_rad: np.ndarray = field(repr=False)
+    heel_rad: npt.NDArray[np.float64] = field(repr=False)
+    gz_m: npt.NDArray[np.float64] = field(repr=False)
+    sinkage_m: npt.NDArray[np.float64] = field(repr=False)
+    trim_rad: npt.NDArray[np.float64] = field(repr=False)
     deck_edge_immersion_rad: float
     free_trim: bool
     condition: FloatingCondition
 
     @property
-    def heel_deg(self) -> np.ndarray:
+    def heel_deg(self) -> npt.NDArray[np.float64]:
         return np.rad2deg(self.heel_rad)
 
     def maximum(self) -> tuple[float, float]:
@@ -463,7 +469,7 @@ class GZCurve:
         return float(self.gz_m[i]), float(self.heel_rad[i])
 
 
-def _heel_grid(heel_max_deg: float, heel_step_deg: float) -> np.ndarray:
+def _heel_grid(heel_max_deg: float, heel_step_deg: float) -> npt.NDArray[np.float64]:
     if not (heel_step_deg > 0.0 and heel_max_deg > 0.0):
         raise InputError(f"heel step {heel_step_deg} and maximum {heel_max_deg} must be > 0 [deg]")
     n = int(round(heel_max_deg / heel_step_deg))
@@ -478,7 +484,9 @@ def _heel_grid(heel_max_deg: float, heel_step_deg: float) -> np.ndarray:
     return np.deg2rad(np.arange(n + 1) * heel_step_deg)
 
 
-def _deck_edge_freeboard(hull: Hull, heel_rad: np.ndarray, waterline_m: np.ndarray) -> np.ndarray:
+def _deck_edge_freeboard(
+    hull: Hull, heel_rad: npt.NDArray[np.float64], waterline_m: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """Least height of the immersing (starboard) deck edges above the water, over the stations [m] (C,)."""
     y, z = hull.deck_edges_yz_m[:, 0, 0], hull.deck_edges_yz_m[:, 0, 1]
     v = y * np.sin(heel_rad)[:, None] + z * np.cos(heel_rad)[:, None]
@@ -544,7 +552,9 @@ def gz_curve(
 # --------------------------------------------------------------------------------------------------------
 
 
-def equivalent_wave_elevation(x_ship_m: np.ndarray, height_m, crest_m, length_m: float) -> np.ndarray:
+def equivalent_wave_elevation(
+    x_ship_m: npt.NDArray[np.float64], height_m: npt.ArrayLike, crest_m: npt.ArrayLike, length_m: float
+) -> npt.NDArray[np.float64]:
     """zeta(x) = (H / 2) cos(2 pi (x - x_c) / L) [m]: the static equivalent wave along the ship.
 
     x_ship_m (n_st,) from the CG forward; height_m, crest_m broadcastable arrays (crest-to-trough height and
@@ -591,7 +601,7 @@ class LeverTable:
     free_trim : bool
     """
 
-    table_m: np.ndarray = field(repr=False)
+    table_m: npt.NDArray[np.float64] = field(repr=False)
     heel_step_rad: float
     height_step_m: float
     crest_step_m: float
@@ -600,16 +610,16 @@ class LeverTable:
     free_trim: bool
 
     @property
-    def heel_rad(self) -> np.ndarray:
-        return np.arange(self.table_m.shape[0]) * self.heel_step_rad
+    def heel_rad(self) -> npt.NDArray[np.float64]:
+        return np.arange(self.table_m.shape[0], dtype=np.float64) * self.heel_step_rad
 
     @property
-    def height_m(self) -> np.ndarray:
-        return np.arange(self.table_m.shape[1]) * self.height_step_m
+    def height_m(self) -> npt.NDArray[np.float64]:
+        return np.arange(self.table_m.shape[1], dtype=np.float64) * self.height_step_m
 
     @property
-    def crest_m(self) -> np.ndarray:
-        return np.arange(self.table_m.shape[2]) * self.crest_step_m
+    def crest_m(self) -> npt.NDArray[np.float64]:
+        return np.arange(self.table_m.shape[2], dtype=np.float64) * self.crest_step_m
 
     def model_kwargs(self) -> dict[str, object]:
         """The table as keyword arguments of :func:`hooksim_core.model.dynamics.build_model`."""
@@ -690,12 +700,12 @@ def lever_table(
 def lever_in_wave(
     hull: Hull,
     vessel: Vessel,
-    heel_rad,
-    height_m,
-    crest_m,
+    heel_rad: npt.ArrayLike,
+    height_m: npt.ArrayLike,
+    crest_m: npt.ArrayLike,
     free_trim: bool = True,
     density_kg_m3: float = SEAWATER_DENSITY_KG_M3,
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """h(phi, H, x_c) [m] computed directly (no table) at arbitrary points (broadcast arrays).
 
     heel [rad], wave height [m] (crest to trough), crest position from the CG forward [m]; wave length
