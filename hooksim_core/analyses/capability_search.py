@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 
@@ -59,7 +60,7 @@ class Criterion:
         return cls(name, limit)
 
 
-def velocity_rms(stats: np.ndarray, frame: str) -> np.ndarray:
+def velocity_rms(stats: npt.NDArray[np.float64], frame: str) -> npt.NDArray[np.float64]:
     """RMS (standard deviation of the vector) of the load velocity from the integrator's statistics.
 
     sqrt(var(v_x) + var(v_y) + var(v_z)); ``stats`` has shape (..., N_STATS) (``dynamics.STAT_CHANNELS``),
@@ -72,7 +73,7 @@ def velocity_rms(stats: np.ndarray, frame: str) -> np.ndarray:
     return np.sqrt(np.maximum(mean_square - mean * mean, 0.0).sum(axis=-1))
 
 
-def pooled_rms(rms_per_seed: np.ndarray) -> float:
+def pooled_rms(rms_per_seed: npt.NDArray[np.float64]) -> float:
     """RMS over several equally long realisations: the root of the mean variance [m/s]."""
     return float(np.sqrt(np.mean(np.square(rms_per_seed))))
 

@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 from hooksim_core.model.dynamics import N_INPUTS, BatchState, CoupledModel, integrate
@@ -28,14 +29,16 @@ class DecayResult:
     equilibrium_rad : np.ndarray, shape (3,)
     """
 
-    time_s: np.ndarray
-    outputs: np.ndarray
+    time_s: npt.NDArray[np.float64]
+    outputs: npt.NDArray[np.float64]
     roll_period_s: float
     log_decrement: float
-    equilibrium_rad: np.ndarray
+    equilibrium_rad: npt.NDArray[np.float64]
 
 
-def oscillation_period_and_decrement(time_s: np.ndarray, signal: np.ndarray) -> tuple[float, float]:
+def oscillation_period_and_decrement(
+    time_s: npt.NDArray[np.float64], signal: npt.NDArray[np.float64]
+) -> tuple[float, float]:
     """Mean zero up-crossing period [s] and mean logarithmic decrement of the positive peaks [-].
 
     ``signal`` is a decaying oscillation about zero, sampled at ``time_s`` (both shape (n,)).
@@ -81,8 +84,10 @@ def free_decay(
     if model.has_load:
         y0[1] += alpha0_rad
     state = BatchState.start(y0)
-    outputs = integrate(model, np.zeros((2 * n_steps + 1, N_INPUTS, 1)), dt_s, state)[0]
+    recorded = integrate(model, np.zeros((2 * n_steps + 1, N_INPUTS, 1)), dt_s, state)
+    assert recorded is not None  # record=True
+    outputs = recorded[0]
     state.raise_if_diverged()
-    time_s = np.arange(n_steps) * dt_s
+    time_s = np.arange(n_steps, dtype=np.float64) * dt_s
     period, decrement = oscillation_period_and_decrement(time_s, outputs[:, 0] - y_st[0])
     return DecayResult(time_s, outputs, period, decrement, y_st)

@@ -4,13 +4,23 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 
+if TYPE_CHECKING:  # matplotlib is imported when first plotting
+    from matplotlib.figure import Figure
 
-def pyplot():
+    from hooksim_core.analyses.capability_table import CapabilityTable
+    from hooksim_core.analyses.studies import DafCurve
+
+
+def pyplot() -> ModuleType:
     """matplotlib.pyplot on the Agg backend (files only: no display needed), imported when first plotting."""
     import matplotlib
 
@@ -20,7 +30,7 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> None:
+def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
     """Write ``fig`` to ``path`` (format from the suffix) and close it; a path that cannot be written (no
     such folder, an unknown suffix) is an InputError naming it."""
     try:
@@ -32,7 +42,10 @@ def save_figure(fig, path: str | os.PathLike[str], dpi: int = 120) -> None:
 
 
 def plot_time_series(
-    path: str | os.PathLike[str], time_s: np.ndarray, outputs: np.ndarray, title: str
+    path: str | os.PathLike[str],
+    time_s: npt.NDArray[np.float64],
+    outputs: npt.NDArray[np.float64],
+    title: str,
 ) -> None:
     """Roll, load swing and foundation bending moment of one realisation over time."""
     plt = pyplot()
@@ -53,7 +66,14 @@ def plot_time_series(
     save_figure(fig, path)
 
 
-def plot_roll_rao(path, omega, with_load, without_load, markers: dict[str, float], title: str) -> None:
+def plot_roll_rao(
+    path: str | os.PathLike[str],
+    omega: npt.NDArray[np.float64],
+    with_load: npt.NDArray[np.float64] | None,
+    without_load: npt.NDArray[np.float64] | None,
+    markers: dict[str, float],
+    title: str,
+) -> None:
     """The paper's Fig. 5: roll RAO per unit wave slope with and without the load."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -73,7 +93,9 @@ def plot_roll_rao(path, omega, with_load, without_load, markers: dict[str, float
     save_figure(fig, path)
 
 
-def plot_capability(path, table, criterion_index: int, title: str) -> None:
+def plot_capability(
+    path: str | os.PathLike[str], table: CapabilityTable, criterion_index: int, title: str
+) -> None:
     """The paper's Figs. 6 and 7: limiting Hs (radius) over the encounter angle, one curve per period.
 
     Angle 0 (waves from astern) at the bottom, 90 deg (beam waves from starboard) to the right, as if
@@ -94,7 +116,7 @@ def plot_capability(path, table, criterion_index: int, title: str) -> None:
     save_figure(fig, path)
 
 
-def plot_daf(path, curves, title: str) -> None:
+def plot_daf(path: str | os.PathLike[str], curves: Sequence[DafCurve], title: str) -> None:
     """The paper's Fig. 8: DAF of the crane-foundation bending moment [%] vs Hs, one curve per period."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))

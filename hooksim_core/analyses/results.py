@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.analyses.capability_search import pooled_rms, velocity_rms
 from hooksim_core.model.description import GRAVITY_M_S2, Lift
@@ -20,7 +21,7 @@ def static_bending_moment_upright_nm(lift: Lift) -> float:
     return lift.load_mass_kg * GRAVITY_M_S2 * math.hypot(dx, dy)
 
 
-def realisation_summary(stats: np.ndarray) -> dict:
+def realisation_summary(stats: npt.NDArray[np.float64]) -> dict[str, float]:
     """The criteria and extremes of one realisation (``stats`` shape (N_STATS,)), in SI units and degrees."""
     return {
         "rms_velocity_relative_m_s": float(velocity_rms(stats, "relative")),
@@ -34,7 +35,7 @@ def realisation_summary(stats: np.ndarray) -> dict:
     }
 
 
-def pooled_summary(stats: np.ndarray) -> dict:
+def pooled_summary(stats: npt.NDArray[np.float64]) -> dict[str, float]:
     """Over equally long realisations (``stats`` shape (n, N_STATS)): pooled RMS, overall maxima."""
     per = [realisation_summary(s) for s in stats]
     pooled = {key: max(p[key] for p in per) for key in per[0] if key.startswith("max_")}
@@ -44,6 +45,6 @@ def pooled_summary(stats: np.ndarray) -> dict:
     return pooled
 
 
-def dynamic_amplification_factor(stats: np.ndarray, lift: Lift) -> float:
+def dynamic_amplification_factor(stats: npt.NDArray[np.float64], lift: Lift) -> float:
     """DAF of Eq. 23: max bending moment over all realisations / the static upright value [-]."""
     return float(np.max(stats[:, 16]) / static_bending_moment_upright_nm(lift))
