@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.hydro.database import (
@@ -87,7 +88,7 @@ def _scalar(ds: Any, name: str, source: str, default: float | None = None) -> fl
     return float(values[0])
 
 
-def _vector(ds: Any, name: str) -> np.ndarray | None:
+def _vector(ds: Any, name: str) -> npt.NDArray[np.float64] | None:
     if name not in ds.variables:
         return None
     values = np.asarray(ds[name].values, dtype=float).reshape(-1)
@@ -99,8 +100,8 @@ def database_from_dataset(
     *,
     source: str = "Capytaine dataset",
     cg_m: Sequence[float] | None = None,
-    mass_matrix: np.ndarray | None = None,
-    hydrostatic_stiffness: np.ndarray | None = None,
+    mass_matrix: npt.NDArray[np.float64] | None = None,
+    hydrostatic_stiffness: npt.NDArray[np.float64] | None = None,
     provenance: dict[str, Any] | None = None,
 ) -> HydroDatabase:
     """A database at the CG from a Capytaine dataset (``assemble_dataset`` / ``fill_dataset`` output).
@@ -158,7 +159,7 @@ def database_from_dataset(
         if missing:
             raise InputError(f"{source}: {da.name or 'variable'} lacks {dim} {', '.join(missing)}")
 
-    def radiation(name: str) -> np.ndarray:
+    def radiation(name: str) -> npt.NDArray[np.float64]:
         da = ds[name]
         for extra in [d for d in da.dims if d not in (fdim, "radiating_dof", "influenced_dof")]:
             da = da.isel({extra: 0})  # e.g. a spurious wave_direction (Capytaine issue 574): all equal
@@ -291,8 +292,8 @@ def read_netcdf(
     path: str | os.PathLike[str],
     *,
     cg_m: Sequence[float] | None = None,
-    mass_matrix: np.ndarray | None = None,
-    hydrostatic_stiffness: np.ndarray | None = None,
+    mass_matrix: npt.NDArray[np.float64] | None = None,
+    hydrostatic_stiffness: npt.NDArray[np.float64] | None = None,
 ) -> HydroDatabase:
     """Read a Capytaine NetCDF file (``cpt.export_dataset(path, ds)``) into a database at the CG.
 
@@ -339,8 +340,8 @@ class HullSections:
         How the sections were made (for the provenance).
     """
 
-    x_m: np.ndarray
-    sections_yz_m: tuple[np.ndarray, ...]
+    x_m: npt.NDArray[np.float64]
+    sections_yz_m: tuple[npt.NDArray[np.float64], ...]
     description: dict[str, Any] = field(default_factory=dict)
 
 
@@ -381,12 +382,14 @@ def parametric_hull(
             f"fraction {f} in [0, 1) and the depth {depth} m above the draught {draught} m"
         )
 
-    def y_mid(z: np.ndarray) -> np.ndarray:
+    def y_mid(z: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         zz = np.minimum(z, radius)
         arc = breadth / 2.0 - radius + np.sqrt(np.maximum(radius**2 - (radius - zz) ** 2, 0.0))
         return np.where(z < radius, arc, breadth / 2.0)
 
-    def half_breadth(x: np.ndarray, z: np.ndarray, p_b: float, p_t: float) -> np.ndarray:
+    def half_breadth(
+        x: npt.NDArray[np.float64], z: npt.NDArray[np.float64], p_b: float, p_t: float
+    ) -> npt.NDArray[np.float64]:
         xi = np.clip((np.abs(x) - f * length / 2.0) / ((1.0 - f) * length / 2.0), 0.0, 1.0)[:, None]
         p = p_b + (p_t - p_b) * np.clip(z / draught, 0.0, 1.0)[None, :]
         return y_mid(z)[None, :] * (1.0 - xi**p)
@@ -488,7 +491,7 @@ def hull_sections_from_hull(hull: Any) -> HullSections:
     )
 
 
-def _wetted(section: np.ndarray, draught: float) -> np.ndarray | None:
+def _wetted(section: npt.NDArray[np.float64], draught: float) -> npt.NDArray[np.float64] | None:
     """The part of a half section below the waterline z = T, ending on it; None if the keel is dry."""
     if section[0, 1] >= draught:
         return None
@@ -503,7 +506,7 @@ def _wetted(section: np.ndarray, draught: float) -> np.ndarray | None:
     raise InputError(f"section ends at z = {section[-1, 1]:.3f} m, below the waterline {draught:.3f} m")
 
 
-def _resample(polyline: np.ndarray, n: int) -> np.ndarray:
+def _resample(polyline: npt.NDArray[np.float64], n: int) -> npt.NDArray[np.float64]:
     """n + 1 points evenly spaced in arc length along a polyline (its ends kept)."""
     seg = np.hypot(*np.diff(polyline, axis=0).T)
     s = np.concatenate([[0.0], np.cumsum(seg)])
@@ -528,10 +531,10 @@ class HullMesh:
         Target panel edge length [m].
     """
 
-    hull_vertices: np.ndarray
-    hull_faces: np.ndarray
-    lid_vertices: np.ndarray
-    lid_faces: np.ndarray
+    hull_vertices: npt.NDArray[np.float64]
+    hull_faces: npt.NDArray[np.int64]
+    lid_vertices: npt.NDArray[np.float64]
+    lid_faces: npt.NDArray[np.int64]
     panel_size_m: float
 
     @property
@@ -544,7 +547,9 @@ class HullMesh:
         return 2 * int(self.lid_faces.shape[0])
 
 
-def vector_areas(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def vector_areas(
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.int64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Vector area (1/2 d1 x d2 of the diagonals) and vertex centroid of each quadrilateral face."""
     a, b, c, d = (vertices[faces[:, i]] for i in range(4))
     return 0.5 * np.cross(c - a, d - b), 0.25 * (a + b + c + d)
@@ -560,7 +565,9 @@ def half_mesh_volume(mesh: HullMesh) -> float:
     return float(2.0 * np.sum(c[:, 2] * s[:, 2]))
 
 
-def _planar_faces(vertices: np.ndarray, faces: np.ndarray, warp_tol: float = 1e-9) -> np.ndarray:
+def _planar_faces(
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.int64], warp_tol: float = 1e-9
+) -> npt.NDArray[np.int64]:
     """Quads split into two triangles where they are warped or not convex; faces in the centre plane dropped.
 
     Capytaine computes a quad's centre and area from a split along one diagonal, and its mirror image
@@ -618,9 +625,10 @@ def mesh_hull(sections: HullSections, draught_m: float, panel_size_m: float = 2.
     if len(wet_idx) < 2 or wet_idx != list(range(wet_idx[0], wet_idx[-1] + 1)):
         raise InputError("the hull needs at least two immersed stations and no dry station between them")
     x_in = x_in[wet_idx]
-    girths = [float(np.sum(np.hypot(*np.diff(wet[i], axis=0).T))) for i in wet_idx]
+    wetted = [s for s in wet if s is not None]  # the sections of wet_idx
+    girths = [float(np.sum(np.hypot(*np.diff(s, axis=0).T))) for s in wetted]
     n_g = max(2, math.ceil(max(girths) / panel))
-    resampled = np.array([_resample(wet[i], n_g) for i in wet_idx])  # (n_st, n_g + 1, 2)
+    resampled = np.array([_resample(s, n_g) for s in wetted])  # (n_st, n_g + 1, 2)
     length = x_in[-1] - x_in[0]
     n_x = max(1, math.ceil(length / panel))
     x = np.linspace(x_in[0], x_in[-1], n_x + 1)
@@ -632,10 +640,12 @@ def mesh_hull(sections: HullSections, draught_m: float, panel_size_m: float = 2.
 
     vertices = [np.c_[np.repeat(x, n_g + 1), yz[:, :, 0].ravel(), yz[:, :, 1].ravel() - draught]]
     index = np.arange(x.size * (n_g + 1)).reshape(x.size, n_g + 1)
-    i, j = np.meshgrid(np.arange(n_x), np.arange(n_g), indexing="ij")
+    ix, jg = np.meshgrid(np.arange(n_x), np.arange(n_g), indexing="ij")  # station, girth
     # order (i, j), (i, j+1), (i+1, j+1), (i+1, j): normal towards +y on the port side, -z on the bottom
     faces = [
-        np.stack([index[i, j], index[i, j + 1], index[i + 1, j + 1], index[i + 1, j]], axis=-1).reshape(-1, 4)
+        np.stack(
+            [index[ix, jg], index[ix, jg + 1], index[ix + 1, jg + 1], index[ix + 1, jg]], axis=-1
+        ).reshape(-1, 4)
     ]
     n_vertices = vertices[0].shape[0]
 
@@ -676,9 +686,9 @@ def mesh_hull(sections: HullSections, draught_m: float, panel_size_m: float = 2.
         np.zeros(x.size * (n_l + 1)),
     ]
     lid_index = np.arange(lid_vertices.shape[0]).reshape(x.size, n_l + 1)
-    i, j = np.meshgrid(np.arange(n_x), np.arange(n_l), indexing="ij")
+    ix, jl = np.meshgrid(np.arange(n_x), np.arange(n_l), indexing="ij")  # station, across the lid
     lid_faces = np.stack(
-        [lid_index[i, j], lid_index[i, j + 1], lid_index[i + 1, j + 1], lid_index[i + 1, j]], axis=-1
+        [lid_index[ix, jl], lid_index[ix, jl + 1], lid_index[ix + 1, jl + 1], lid_index[ix + 1, jl]], axis=-1
     ).reshape(-1, 4)
     lid_faces = _planar_faces(lid_vertices, lid_faces)
     mesh = HullMesh(hull_vertices, hull_faces, lid_vertices, lid_faces, panel)
@@ -692,7 +702,7 @@ def mesh_hull(sections: HullSections, draught_m: float, panel_size_m: float = 2.
 # --------------------------------------------------------------------------------------------------------
 
 
-def parse_headings_deg(text: str) -> np.ndarray:
+def parse_headings_deg(text: str) -> npt.NDArray[np.float64]:
     """``start:stop:step`` (stop excluded, as Python's range) or a comma list, in degrees -> [rad], sorted.
 
     Raises InputError for a malformed spec, a step <= 0 or headings outside [0, 360).
@@ -720,11 +730,11 @@ def compute_database(
     *,
     draught_m: float,
     mass_kg: float,
-    mass_matrix: np.ndarray,
+    mass_matrix: npt.NDArray[np.float64],
     gm_m: float | None,
     kg_m: float,
-    omega_rad_s: np.ndarray,
-    heading_rad: np.ndarray,
+    omega_rad_s: npt.NDArray[np.float64],
+    heading_rad: npt.NDArray[np.float64],
     panel_size_m: float = 2.0,
     lid: bool = True,
     rho: float = 1025.0,
@@ -764,7 +774,7 @@ def compute_database(
             name="hull",
         )
 
-    def roll_stiffness_and_matrix(body: Any) -> np.ndarray:
+    def roll_stiffness_and_matrix(body: Any) -> npt.NDArray[np.float64]:
         c = body.compute_hydrostatic_stiffness(rho=rho, g=g)
         c = c.sel(influenced_dof=list(CAPYTAINE_DOFS), radiating_dof=list(CAPYTAINE_DOFS))
         return np.real(c.transpose("influenced_dof", "radiating_dof").values)

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 from hooksim_core.hydro.database import (
@@ -118,7 +119,9 @@ def _omega(source: str, row: _Row, per: float, period_column: str) -> float:
     return 2.0 * math.pi / per if period_column == "period" else per
 
 
-def _group_key(values: np.ndarray, source: str, what: str) -> tuple[np.ndarray, np.ndarray]:
+def _group_key(
+    values: npt.NDArray[np.float64], source: str, what: str
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
     """Unique values (within the print precision) of a column and the index of each row's value."""
     order = np.argsort(values)
     sorted_v = values[order]
@@ -132,7 +135,7 @@ def _group_key(values: np.ndarray, source: str, what: str) -> tuple[np.ndarray, 
 
 def read_wamit_1(
     path: str | os.PathLike[str], *, ulen: float = 1.0, rho: float = 1025.0, period_column: str = "period"
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Added mass and radiation damping from a WAMIT ``.1`` file.
 
     Returns
@@ -186,7 +189,9 @@ def _per_text(omega: float, period_column: str) -> str:
     return f"PER = {2.0 * math.pi / omega:.6g} s" if period_column == "period" else f"PER = {omega:.6g} rad/s"
 
 
-def _check_same_sets(source: str, sets: list[set], omegas: np.ndarray, period_column: str, what: str) -> None:
+def _check_same_sets(
+    source: str, sets: list[set], omegas: npt.NDArray[np.float64], period_column: str, what: str
+) -> None:
     union = set().union(*sets)
     for w, s in enumerate(sets):
         missing = sorted(union - s)
@@ -200,7 +205,7 @@ def _check_same_sets(source: str, sets: list[set], omegas: np.ndarray, period_co
 
 def _read_complex_records(
     path: str | os.PathLike[str], what: str, period_column: str
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """PER BETA I Mod Pha Re Im records -> (omega, heading_rad, values (n_w, n_mu, 6) as written)."""
     source = str(path)
     rows = _read_rows(path, {7: "PER BETA I Mod Pha Re Im"}, what)
@@ -249,8 +254,8 @@ def _read_complex_records(
 def _check_headings(
     source: str,
     present: dict[int, set[tuple[int, int]]],
-    omegas: np.ndarray,
-    headings: np.ndarray,
+    omegas: npt.NDArray[np.float64],
+    headings: npt.NDArray[np.float64],
     period_column: str,
 ) -> None:
     for w in range(omegas.size):
@@ -271,7 +276,7 @@ def read_wamit_3(
     rho: float = 1025.0,
     g: float = 9.80665,
     period_column: str = "period",
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """Wave excitation from a WAMIT ``.3`` (or ``.3fk``/``.3sc``) file.
 
     Returns
@@ -290,7 +295,7 @@ def read_wamit_3(
 
 def read_wamit_4(
     path: str | os.PathLike[str], *, ulen: float = 1.0, period_column: str = "period"
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """Motion RAOs from a WAMIT ``.4`` file: (omega (n_w,), heading_rad (n_mu,), motion (n_w, n_mu, 6)).
 
     motion: surge, sway, heave [m/m], roll, pitch, yaw [rad/m] of the body origin, e^{-i w t} (conjugated),
@@ -303,7 +308,7 @@ def read_wamit_4(
 
 def read_wamit_hst(
     path: str | os.PathLike[str], *, ulen: float = 1.0, rho: float = 1025.0, g: float = 9.80665
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """Hydrostatic stiffness (6, 6) from a WAMIT ``.hst`` file [N/m, N/rad, N m/rad]; absent entries are 0."""
     source = str(path)
     rows = _read_rows(path, {3: "I J C"}, "WAMIT .hst")
@@ -320,7 +325,14 @@ def read_wamit_hst(
     return c
 
 
-def _match(source: str, a: np.ndarray, b: np.ndarray, what_a: str, what_b: str, period_column: str) -> None:
+def _match(
+    source: str,
+    a: npt.NDArray[np.float64],
+    b: npt.NDArray[np.float64],
+    what_a: str,
+    what_b: str,
+    period_column: str,
+) -> None:
     if a.size == b.size and np.allclose(a, b, rtol=_REL_TOL, atol=0.0):
         return
     only_a = [w for w in a if not np.any(np.isclose(b, w, rtol=_REL_TOL, atol=0.0))]
@@ -336,10 +348,10 @@ def _match(source: str, a: np.ndarray, b: np.ndarray, what_a: str, what_b: str, 
 def read_wamit(
     stem: str | os.PathLike[str],
     *,
-    mass_matrix: np.ndarray,
-    origin_m: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 0.0),
-    phase_origin_m: tuple[float, float] | np.ndarray | None = None,
-    hydrostatic_stiffness: np.ndarray | None = None,
+    mass_matrix: npt.NDArray[np.float64],
+    origin_m: tuple[float, float, float] | npt.NDArray[np.float64] = (0.0, 0.0, 0.0),
+    phase_origin_m: tuple[float, float] | npt.NDArray[np.float64] | None = None,
+    hydrostatic_stiffness: npt.NDArray[np.float64] | None = None,
     ulen: float = 1.0,
     rho: float = 1025.0,
     g: float = 9.80665,
@@ -415,15 +427,15 @@ def read_wamit(
 
 
 def motions_at_cg(
-    omega_rad_s: np.ndarray,
-    heading_rad: np.ndarray,
-    motion: np.ndarray,
+    omega_rad_s: npt.NDArray[np.float64],
+    heading_rad: npt.NDArray[np.float64],
+    motion: npt.NDArray[np.complex128],
     *,
-    origin_m: np.ndarray | tuple[float, float, float],
-    phase_origin_m: np.ndarray | tuple[float, float] | None = None,
+    origin_m: npt.NDArray[np.float64] | tuple[float, float, float],
+    phase_origin_m: npt.NDArray[np.float64] | tuple[float, float] | None = None,
     water_depth_m: float = math.inf,
     g: float = 9.80665,
-) -> np.ndarray:
+) -> npt.NDArray[np.complex128]:
     """Motions of a ``.4`` file (about the body origin) as motions of the CG, phase at the CG (n_w, n_mu, 6).
 
     The CG moves by u_O + theta x (CG - O) (:func:`~hooksim_core.hydro.database.rigid_body_transform`).
