@@ -14,9 +14,9 @@ import warnings
 
 import numpy as np
 
+from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import Criterion
-from hooksim_core.analyses.studies import analysis_model, capability, default_response
-from hooksim_core.io.toml import case_study_lift, case_study_vessel, load_vessel_hull
+from hooksim_core.analyses.studies import analysis_model, capability
 
 PAPER_WALL_S = 15 * 60.0
 PAPER_SIMULATED_S = 365.25 * 86400.0
@@ -29,9 +29,9 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=10_000.0)
     args = parser.parse_args()
     warnings.simplefilter("ignore")  # the frequency-range note of the Tp = 7 s sea states
-    vessel, lift = case_study_vessel(), case_study_lift()
-    model = analysis_model(vessel, lift, load_vessel_hull())  # the lever table: cached, as in use
-    response = default_response(vessel)
+    vessel, lift = case_study.vessel(), case_study.lift()
+    model = analysis_model(vessel, lift, case_study.hull())  # the lever table: cached, as in use
+    response = case_study.linear_response()
     capability(vessel, lift, response, [9.5], [1.5], [Criterion("relative", 0.2)], 1, 200.0, model=model)
     start = time.perf_counter()
     result = capability(

@@ -18,7 +18,7 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core import case_study
 from hooksim_core.model.dynamics import (
     DEFAULT_DT_S,
     I_ROLL_MOMENT,
@@ -70,7 +70,7 @@ def main() -> None:
         help="input chunk length [s]; short chunks keep the inputs in cache, as the synthesis feeds them",
     )
     args = parser.parse_args()
-    model = build_model(case_study_vessel(), case_study_lift())
+    model = build_model(case_study.vessel(), case_study.lift())
     dt = args.dt
     steps_per_chunk = int(round(args.chunk_s / dt))
     n_chunks = int(round(THREE_HOURS_S / args.chunk_s))

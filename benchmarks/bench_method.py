@@ -23,9 +23,9 @@ import warnings
 import numpy as np
 from numba import njit
 
+from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import velocity_rms
-from hooksim_core.analyses.studies import ANALYSIS_GAMMA, ANALYSIS_SPREADING_EXPONENT, default_response
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.analyses.studies import ANALYSIS_GAMMA, ANALYSIS_SPREADING_EXPONENT
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import BatchState, build_model, integrate
 from hooksim_core.model.linear import static_equilibrium
@@ -125,9 +125,9 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=1800.0, help="simulated time [s]")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
-    vessel, lift = case_study_vessel(), case_study_lift()
+    vessel, lift = case_study.vessel(), case_study.lift()
     model = build_model(vessel, lift)
-    response = default_response(vessel)
+    response = case_study.linear_response()
     sea = SeaState(2.0, 9.5, math.radians(90), ANALYSIS_SPREADING_EXPONENT, ANALYSIS_GAMMA)
     results = {"duration_s": args.duration, "tolerance": TOLERANCE}
     # Minimal coordinates: inputs on the stage grid of each step.

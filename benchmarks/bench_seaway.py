@@ -1,8 +1,8 @@
 """Benchmark of the seaway synthesis (issue 6): wall times and ratios measured in one run.
 
 The work: 100 realisations x 10,000 s of every integrator input (INPUT_CHANNELS on the dt/2 grid) for a
-short-crested JONSWAP sea in beam seas on the provisional case-study response, in the two layouts the
-integrator reads:
+short-crested JONSWAP sea in beam seas on the closed-form response of the case-study vessel, in the two
+layouts the integrator reads:
 
 - channel series (n_realisations, N_INPUTS, n_fft), one row per realisation, which ``integrate_rows``
   reads directly (the analyses: capability, DAF): blocks of 32 realisations into one reused buffer;
@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core import case_study
 from hooksim_core.model.dynamics import (
     DEFAULT_DT_S,
     N_INPUTS,
@@ -36,7 +36,7 @@ from hooksim_core.model.dynamics import (
     integrate,
     integrate_rows,
 )
-from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.linear_response import closed_form_response
 from hooksim_core.waves.seaway import SeaState, TimeGrid
 from hooksim_core.waves.synthesis import INPUT_SIGNALS, BatchSynthesis, fft_signals, inputs_from_signals
 
@@ -80,8 +80,8 @@ def main() -> None:
     parser.add_argument("--no-integrator", action="store_true", help="skip the integrator comparison")
     args = parser.parse_args()
 
-    vessel = case_study_vessel()
-    response = provisional_case_study_response(vessel)
+    vessel = case_study.vessel()
+    response = closed_form_response(vessel)
     sea = SeaState(2.0, 9.0, math.radians(90.0), 10.0, gamma=3.3)
     grid = TimeGrid.for_duration(args.duration, args.dt)
     synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, seed=1, grid=grid)
@@ -137,7 +137,7 @@ def main() -> None:
     results["part_chunk_assembly_s_per_realisation"] = (time.perf_counter() - start) / len(lanes)
 
     if not args.no_integrator:
-        model = build_model(vessel, case_study_lift())
+        model = build_model(vessel, case_study.lift())
         warm = next(synthesis.iter_chunks(range(2), chunk_s=args.chunk_s, elevation=False))
         integrate(
             model, warm.inputs, grid.dt_s, BatchState.start(np.zeros((2, 6))), record=False, accumulate=True

@@ -16,11 +16,14 @@ import sys
 import warnings
 from collections.abc import Sequence
 from importlib.metadata import entry_points
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from hooksim_core import __version__
 from hooksim_core.errors import HooksimError
-from hooksim_core.model.description import Lift, Vessel
+from hooksim_core.model.description import Lift
+
+if TYPE_CHECKING:
+    from hooksim_core.case_study import VesselData
 
 # One module per area under hooksim_core/commands/, in the order of `hooksim --help`.
 COMMAND_MODULES = ("dynamics", "hydrostatics", "hydro", "seaway", "analysis")
@@ -61,14 +64,12 @@ def add_description_args(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def load_descriptions(args: argparse.Namespace) -> tuple[Vessel, Lift]:
-    """The vessel and lift named by --vessel/--lift (default: the case study), checked against each other."""
-    from hooksim_core.io.toml import check_lift_fits_vessel, load_lift, load_vessel
+def load_descriptions(args: argparse.Namespace) -> tuple[VesselData, Lift]:
+    """The vessel (with its hull and response) and the lift named by --vessel/--lift (default: the case
+    study), checked against each other."""
+    from hooksim_core.case_study import load_descriptions as load
 
-    vessel = load_vessel(args.vessel)
-    lift = load_lift(args.lift)
-    check_lift_fits_vessel(lift, vessel, args.lift, args.vessel)
-    return vessel, lift
+    return load(args.vessel, args.lift)
 
 
 def build_parser() -> argparse.ArgumentParser:

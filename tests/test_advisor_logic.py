@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from importlib import resources
 
 import numpy as np
 import pytest
 
-from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
+from hooksim_core import case_study
+from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.errors import InputError
 from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import (
@@ -23,9 +23,6 @@ from hooksim_core.onboard.advisor import (
 )
 from hooksim_core.waves.headings import encounter_angle_rad
 from hooksim_core.waves.sea_state import EarthSeaState
-
-# The advisor's default table (the path hooksim_ros.nodes.advisor uses, without importing rclpy here).
-CASE_STUDY_TABLE = str(resources.files("hooksim_ros") / "data" / "case_study_capability.json")
 
 D = math.radians
 NOW = 10_000.0
@@ -189,7 +186,7 @@ def test_best_heading_prefers_the_nearest_of_equal_limits() -> None:
 
 
 def test_interpolation_agrees_with_the_table() -> None:
-    table = read_capability_table(CASE_STUDY_TABLE)
+    table = case_study.capability_table()
     prepared = prepare_table(table)
     rng = np.random.default_rng(8)
     for _ in range(50):
@@ -203,7 +200,7 @@ def test_interpolation_agrees_with_the_table() -> None:
 def test_the_shipped_case_study_table_is_computed_and_beam_seas_govern() -> None:
     """The advisor's default table: computed by hooksim capability for the case-study lift, limits smallest
     in beam seas and falling with the period towards the roll resonance (Figs. 6 and 7)."""
-    table = read_capability_table(CASE_STUDY_TABLE)
+    table = case_study.capability_table()
     assert table.provenance["command"] == "hooksim capability" and "placeholder" not in table.provenance
     assert table.provenance["seeds"] == 5 and table.provenance["duration_s"] == 10_000.0
     assert table.lift_config is not None and table.lift_config.rope_length_m == 31.0

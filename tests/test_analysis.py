@@ -7,17 +7,17 @@ import numpy as np
 import pytest
 from scipy.signal import csd, welch
 
+from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import Criterion, pooled_rms, velocity_rms
-from hooksim_core.analyses.studies import capability, daf_curve, default_response, roll_rao, run_seaway
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core.analyses.studies import capability, daf_curve, roll_rao, run_seaway
 from hooksim_core.model.dynamics import build_model
 from hooksim_core.waves.seaway import SeaState
 
 
 @pytest.fixture(scope="module")
 def case():
-    vessel = case_study_vessel()
-    return vessel, case_study_lift(), default_response(vessel)
+    vessel = case_study.vessel()
+    return vessel, case_study.lift(), case_study.linear_response()
 
 
 def test_linear_rao_matches_time_domain_at_small_waves(case):
@@ -100,11 +100,10 @@ def test_default_step_is_accurate_for_the_load_velocity_rms(case):
 
 def test_lever_table_cache_round_trip(tmp_path, monkeypatch):
     from hooksim_core.hydro.lever_cache import cache_dir, cached_lever_table
-    from hooksim_core.io.toml import load_vessel_hull
 
     monkeypatch.setenv("HOOKSIM_CACHE_DIR", str(tmp_path))
     assert cache_dir() == tmp_path
-    vessel, hull = case_study_vessel(), load_vessel_hull()
+    vessel, hull = case_study.vessel(), case_study.hull()
     built = cached_lever_table(hull, vessel)
     assert len(list(tmp_path.glob("lever-table-*.npz"))) == 1
     loaded = cached_lever_table(hull, vessel)
@@ -122,8 +121,8 @@ def test_onboard_capability_table_for_the_advisor(case):
         capability_table,
     )
 
-    vessel, lift, _ = case
-    table = capability_table(vessel, lift, n_seeds=1, duration_s=200.0)
+    vessel, lift, response = case
+    table = capability_table(vessel, lift, response, case_study.hull(), n_seeds=1, duration_s=200.0)
     assert table.limiting_hs_m.shape == (2, len(ONBOARD_PEAK_PERIODS_S), len(ONBOARD_ENCOUNTER_ANGLES_DEG))
     assert table.hs_limits(9.0, math.radians(90)) is not None
     assert table.lift_config.rope_length_m == lift.rope_length_m

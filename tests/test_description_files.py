@@ -12,12 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
 from hooksim_core.io.toml import (
     LIFT_KEYS,
     VESSEL_KEYS,
-    case_study_lift,
-    case_study_vessel,
     check_lift_fits_vessel,
     load_lift,
     load_vessel,
@@ -68,7 +67,7 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 
 
 def test_case_study_vessel_si_values() -> None:
-    v = case_study_vessel()
+    v = case_study.vessel()
     assert isinstance(v, Vessel)
     assert v.mass_kg == pytest.approx(24.0e6)
     assert v.kg_m == pytest.approx(8.4818)  # KM of the case-study hull - GM (tools/make_case_study_gz.py)
@@ -83,7 +82,7 @@ def test_case_study_vessel_si_values() -> None:
 
 
 def test_case_study_natural_frequencies() -> None:
-    v, lift = case_study_vessel(), case_study_lift()
+    v, lift = case_study.vessel(), case_study.lift()
     assert math.sqrt(v.mass_kg * GRAVITY_M_S2 * v.gm_m / v.roll_inertia_kgm2) == pytest.approx(
         0.397, abs=1e-3
     )
@@ -93,13 +92,12 @@ def test_case_study_natural_frequencies() -> None:
 
 def test_case_study_righting_lever_is_the_hull_curve() -> None:
     from hooksim_core.hydro.hydrostatics import gz_curve
-    from hooksim_core.io.toml import load_vessel_hull
 
-    v = case_study_vessel()
+    v = case_study.vessel()
     heel = v.heel_table_rad
     assert heel.shape == v.gz_table_m.shape == (25,)
     np.testing.assert_allclose(np.rad2deg(heel), np.arange(25) * 2.5, atol=1e-12)
-    curve = gz_curve(load_vessel_hull(), v, heel_max_deg=60.0, heel_step_deg=2.5)
+    curve = gz_curve(case_study.hull(), v, heel_max_deg=60.0, heel_step_deg=2.5)
     np.testing.assert_allclose(v.gz_table_m, curve.gz_m, atol=0.5e-4 + 1e-12)
     # initial slope of the GZ curve is GM
     assert v.gz_table_m[1] / heel[1] == pytest.approx(v.gm_m, rel=0.01)
@@ -115,23 +113,18 @@ def test_case_study_gz_table_is_current() -> None:
 
 
 def test_case_study_lift_si_values() -> None:
-    lift = case_study_lift()
+    lift = case_study.lift()
     assert isinstance(lift, Lift)
     np.testing.assert_array_equal(lift.crane_tip_ship_m, [-46.0, 1.0, 50.1])
     np.testing.assert_array_equal(lift.crane_foundation_ship_m, [-34.45, 10.18, 3.44])
     assert lift.rope_length_m == 31.0
     assert lift.load_mass_kg == pytest.approx(85.0e3)
     assert lift.tugger_damping_ratio == pytest.approx(0.30)
-    check_lift_fits_vessel(lift, case_study_vessel())
-
-
-def test_none_path_is_the_case_study() -> None:
-    assert load_lift(None).name == case_study_lift().name
-    assert load_vessel(None).roll_inertia_kgm2 == case_study_vessel().roll_inertia_kgm2
+    check_lift_fits_vessel(lift, case_study.vessel())
 
 
 def test_loaded_arrays_are_read_only() -> None:
-    v, lift = case_study_vessel(), case_study_lift()
+    v, lift = case_study.vessel(), case_study.lift()
     for a in (v.heel_table_rad, v.gz_table_m, lift.crane_tip_ship_m, lift.crane_foundation_ship_m):
         with pytest.raises(ValueError):
             a[0] = 1.0
@@ -160,7 +153,7 @@ def test_shipped_files_comment_every_key() -> None:
 
 def test_user_lift_differing_in_rope_length_loads(tmp_path: Path) -> None:
     path = write(tmp_path, "my_lift.toml", set_key(LIFT_TEXT, "rope_length_m", "25.0"))
-    lift, ref = load_lift(path), case_study_lift()
+    lift, ref = load_lift(path), case_study.lift()
     assert lift.rope_length_m == 25.0
     assert lift.load_mass_kg == ref.load_mass_kg
     np.testing.assert_array_equal(lift.crane_tip_ship_m, ref.crane_tip_ship_m)
@@ -555,7 +548,7 @@ def test_lift_below_the_keel(tmp_path: Path, key: str, z: str, expected: list[st
     path = write(tmp_path, "low_lift.toml", set_key(LIFT_TEXT, key, z))
     lift = load_lift(path)  # fine on its own
     with pytest.raises(InputError) as info:
-        check_lift_fits_vessel(lift, case_study_vessel(), path, vessel_source="ship.toml")
+        check_lift_fits_vessel(lift, case_study.vessel(), path, vessel_source="ship.toml")
     message = str(info.value)
     assert message.startswith(f"{path}: ")
     for part in [*expected, "ship.toml"]:
@@ -566,7 +559,7 @@ def test_lift_at_the_keel_fits(tmp_path: Path) -> None:
     lift = load_lift(
         write(tmp_path, "keel.toml", set_key(LIFT_TEXT, "crane_foundation_ship_m", "[0.0, 0.0, -8.4818]"))
     )
-    check_lift_fits_vessel(lift, case_study_vessel(), "keel.toml")
+    check_lift_fits_vessel(lift, case_study.vessel(), "keel.toml")
 
 
 BAD_VALUES = ['"x"', "true", "[]", "{}", "nan", "-inf", "-1.0", "0", "[1.0, 2.0, 3.0]", '["a", "b", "c"]']

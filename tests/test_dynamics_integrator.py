@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from hooksim_core import case_study
 from hooksim_core.errors import DivergenceError
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import (
     I_DDHEAVE,
@@ -34,12 +34,12 @@ CHANNELS_PER_DOF = 5  # surge..yaw: position, rate and acceleration blocks of 5
 
 @pytest.fixture(scope="module")
 def vessel():
-    return case_study_vessel()
+    return case_study.vessel()
 
 
 @pytest.fixture(scope="module")
 def lift():
-    return case_study_lift()
+    return case_study.lift()
 
 
 def regular_inputs(t: np.ndarray) -> np.ndarray:

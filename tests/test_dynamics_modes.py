@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core import case_study
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import P_HEEL_STEP, build_model
 from hooksim_core.model.linear import eigen_summary, eq22_frequencies, natural_modes
@@ -14,7 +14,7 @@ from hooksim_core.model.linear import eigen_summary, eq22_frequencies, natural_m
 
 @pytest.fixture(scope="module")
 def case():
-    return case_study_vessel(), case_study_lift()
+    return case_study.vessel(), case_study.lift()
 
 
 @pytest.fixture(scope="module")

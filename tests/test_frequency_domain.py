@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
+from hooksim_core import case_study
 from hooksim_core.model.dynamics import I_DDSWAY, I_ROLL_MOMENT, N_INPUTS, build_model
 from hooksim_core.model.frequency_domain import coupled_response, linearise
 from hooksim_core.model.linear import natural_modes
@@ -13,11 +13,11 @@ from hooksim_core.model.linear import natural_modes
 
 @pytest.fixture(scope="module")
 def vessel():
-    return case_study_vessel()
+    return case_study.vessel()
 
 
 def test_roll_under_a_harmonic_moment_without_load_is_the_1dof_oscillator(vessel):
-    model = build_model(vessel, case_study_lift().without_load())
+    model = build_model(vessel, case_study.lift().without_load())
     lin = linearise(model)
     omega = np.linspace(0.1, 1.5, 57)
     transfer = np.zeros((N_INPUTS, omega.size), dtype=complex)
@@ -32,7 +32,7 @@ def test_roll_under_a_harmonic_moment_without_load_is_the_1dof_oscillator(vessel
 
 def test_resonances_with_the_load_sit_at_the_natural_frequencies(vessel):
     # Light tugger damping: at 30 % of critical the upper (mostly pendulum) peak is washed out of the roll.
-    lift = dataclasses.replace(case_study_lift(), tugger_damping_ratio=0.02)
+    lift = dataclasses.replace(case_study.lift(), tugger_damping_ratio=0.02)
     model = build_model(vessel, lift)
     lin = linearise(model)
     omega = np.linspace(0.2, 0.9, 1401)
@@ -49,7 +49,7 @@ def test_resonances_with_the_load_sit_at_the_natural_frequencies(vessel):
 def test_sway_acceleration_swings_the_load_like_a_pendulum(vessel):
     # Ship roll held by a huge inertia: alpha responds to the tip's sway acceleration as a damped pendulum.
     heavy = type(vessel)(**{**vessel.__dict__, "roll_inertia_kgm2": vessel.roll_inertia_kgm2 * 1e9})
-    lift = case_study_lift()
+    lift = case_study.lift()
     lin = linearise(build_model(heavy, lift))
     omega = np.array([0.3, 0.5, 0.7])
     transfer = np.zeros((N_INPUTS, omega.size), dtype=complex)

@@ -7,9 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
 from hooksim_core.hydro.hull import format_offsets, load_hull, make_hull, parse_offsets
-from hooksim_core.io.toml import case_study_vessel, load_vessel, load_vessel_hull
+from hooksim_core.io.toml import load_vessel, vessel_hull
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -93,9 +94,9 @@ def test_format_round_trip(tmp_path: Path) -> None:
 
 
 def test_the_case_study_hull_is_the_vessels_hull() -> None:
-    embedded = load_hull(None)
-    from_vessel = load_vessel_hull(None)
-    assert from_vessel.source == "hooksim_core/data/case_study_hull.offsets"
+    embedded = case_study.hull()
+    from_vessel = vessel_hull(case_study.vessel())
+    assert embedded.source == "hooksim_core/data/case_study_hull.offsets"
     np.testing.assert_array_equal(embedded.polygons_yz_m, from_vessel.polygons_yz_m)
     assert embedded.n_stations == 41 and embedded.symmetric
 
@@ -270,26 +271,29 @@ def test_vessel_hull_path_is_relative_to_the_vessel_file(tmp_path: Path) -> None
     (tmp_path / "hulls").mkdir()
     write(tmp_path / "hulls", BOX, "barge.offsets")
     path = write(tmp_path, vessel_text('offsets_file = "hulls/barge.offsets"'), "ship.toml")
-    assert load_vessel(path).kg_m == case_study_vessel().kg_m
-    assert load_vessel_hull(path).name == "box barge"
+    vessel = load_vessel(path)
+    assert vessel.kg_m == case_study.vessel().kg_m
+    assert vessel.hull_file == tmp_path / "hulls" / "barge.offsets"
+    assert vessel_hull(vessel).name == "box barge"
 
 
 def test_vessel_hull_file_missing(tmp_path: Path) -> None:
     path = write(tmp_path, vessel_text('offsets_file = "lost.offsets"'), "ship.toml")
-    load_vessel(path)  # a simulation does not need the hull
+    vessel = load_vessel(path)  # a simulation does not need the hull
     with pytest.raises(InputError) as info:
-        load_vessel_hull(path)
+        vessel_hull(vessel)
     message = str(info.value)
-    assert message.startswith(f'{path}: hull.offsets_file = "lost.offsets": file not found: ')
-    assert str(tmp_path / "lost.offsets") in message and "relative to the vessel file" in message
+    assert message.startswith(
+        f"{tmp_path / 'lost.offsets'}: file not found: the hull.offsets_file of vessel "
+    )
+    assert "relative to the vessel file" in message
 
 
 def test_vessel_without_hull(tmp_path: Path) -> None:
     text = vessel_text("").replace("[hull]", "")
     path = write(tmp_path, text, "ship.toml")
-    load_vessel(path)
-    with pytest.raises(InputError, match=r"ship.toml: no \[hull\] table"):
-        load_vessel_hull(path)
+    vessel = load_vessel(path)
+    assert vessel.hull_file is None and vessel_hull(vessel) is None
 
 
 @pytest.mark.parametrize(
@@ -312,4 +316,4 @@ def test_vessel_hull_with_a_bad_offsets_file_names_the_offsets_file(tmp_path: Pa
     write(tmp_path, _replace(BOX, "units m", "units yards"), "bad.offsets")
     path = write(tmp_path, vessel_text('offsets_file = "bad.offsets"'), "ship.toml")
     with pytest.raises(InputError, match=r"bad.offsets: line 4: unknown units 'yards'"):
-        load_vessel_hull(path)
+        vessel_hull(load_vessel(path))

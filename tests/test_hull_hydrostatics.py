@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.hydro.hull import make_hull
 from hooksim_core.hydro.hydrostatics import (
     draught_for_mass,
@@ -16,7 +17,6 @@ from hooksim_core.hydro.hydrostatics import (
     station_weights,
     upright_hydrostatics,
 )
-from hooksim_core.io.toml import case_study_vessel, load_vessel_hull
 from hooksim_core.model.description import SEAWATER_DENSITY_KG_M3
 
 RHO = SEAWATER_DENSITY_KG_M3
@@ -30,12 +30,12 @@ def box(n_stations: int = 3) -> object:
 
 
 def vessel_for(hull, mass_kg: float, kg_m: float, length_m: float):
-    return dataclasses.replace(case_study_vessel(), mass_kg=mass_kg, kg_m=kg_m, length_pp_m=length_m)
+    return dataclasses.replace(case_study.vessel(), mass_kg=mass_kg, kg_m=kg_m, length_pp_m=length_m)
 
 
 @pytest.fixture(scope="module")
 def case():
-    return load_vessel_hull(), case_study_vessel()
+    return case_study.hull(), case_study.vessel()
 
 
 def test_station_weights_integrate_quadratics_exactly() -> None:
@@ -75,8 +75,8 @@ def test_box_trimmed_by_the_stern() -> None:
 
 def test_draught_for_mass_inverts_the_displacement() -> None:
     assert draught_for_mass(box(), L * B * T * RHO) == pytest.approx(T, rel=1e-12)
-    up = upright_hydrostatics(load_vessel_hull(), 8.3)
-    assert draught_for_mass(load_vessel_hull(), up.volume_m3 * RHO) == pytest.approx(8.3, rel=1e-10)
+    up = upright_hydrostatics(case_study.hull(), 8.3)
+    assert draught_for_mass(case_study.hull(), up.volume_m3 * RHO) == pytest.approx(8.3, rel=1e-10)
 
 
 @pytest.mark.parametrize("free_trim", [True, False])

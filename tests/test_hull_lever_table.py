@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.hydro.hull import make_hull
 from hooksim_core.hydro.hydrostatics import (
     equivalent_wave_elevation,
@@ -17,7 +18,6 @@ from hooksim_core.hydro.hydrostatics import (
     lever_table,
     station_weights,
 )
-from hooksim_core.io.toml import case_study_lift, case_study_vessel, load_vessel_hull
 from hooksim_core.model import dynamics
 from hooksim_core.model.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 
@@ -29,7 +29,7 @@ SMALL = {"heel_step_deg": 5.0, "height_max_m": 6.0, "height_step_m": 2.0, "n_cre
 
 @pytest.fixture(scope="module")
 def case():
-    return load_vessel_hull(), case_study_vessel()
+    return case_study.hull(), case_study.vessel()
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def box_and_vessel():
     section = [[0.0, 0.0], [B / 2, 0.0], [B / 2, D]]
     hull = make_hull(np.linspace(0.0, L, 41), [section] * 41, name="box barge")
     vessel = dataclasses.replace(
-        case_study_vessel(), mass_kg=L * B * T * SEAWATER_DENSITY_KG_M3, kg_m=KG, length_pp_m=L
+        case_study.vessel(), mass_kg=L * B * T * SEAWATER_DENSITY_KG_M3, kg_m=KG, length_pp_m=L
     )
     return hull, vessel
 
@@ -170,7 +170,7 @@ def test_kernel_interpolates_the_table(case, small_table) -> None:
     Stated tolerance for this coarse table (5 deg x 2 m x L/8): max 6 cm, rms 2 cm (measured 3.9 / 1.3 cm).
     The default table (2.5 deg x 1.5 m x L/16) measures 3.0 cm max, 0.6 cm rms (docs/hydrostatics.md)."""
     hull, vessel = case
-    model = dynamics.build_model(vessel, case_study_lift().without_load(), **small_table.model_kwargs())
+    model = dynamics.build_model(vessel, case_study.lift().without_load(), **small_table.model_kwargs())
     rng = np.random.default_rng(7)
     n = 120
     phi = rng.uniform(-math.radians(60.0), math.radians(60.0), n)
@@ -191,7 +191,7 @@ def test_kernel_accepts_the_hull_calm_water_curve(case) -> None:
     """The vessel file's GZ table (from the hull) passes the kernel's GM-slope check; the kernel's calm lever
     follows the hull's GZ curve between the table's points within 5 mm (linear interpolation, 2.5 deg)."""
     hull, vessel = case
-    model = dynamics.build_model(vessel, case_study_lift().without_load())
+    model = dynamics.build_model(vessel, case_study.lift().without_load())
     phi = np.deg2rad([1.3, 11.1, 21.7, 33.3, 47.9, 58.8])
     kernel = _kernel_lever(model, phi, np.zeros(6), np.zeros(6))
     np.testing.assert_allclose(kernel, lever_in_wave(hull, vessel, phi, 0.0, 0.0), atol=0.005)

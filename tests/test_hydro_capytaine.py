@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import HooksimError, InputError
-from hooksim_core.hydro.database import case_study_database
 from hooksim_core.io.capytaine import (
     HullSections,
     half_mesh_volume,
@@ -22,7 +22,7 @@ from hooksim_core.io.capytaine import (
 
 @pytest.fixture(scope="module")
 def db():
-    full = case_study_database()
+    full = case_study.hydro_database()
     return full.replace(
         omega_rad_s=full.omega_rad_s[::10],
         added_mass=full.added_mass[::10],
@@ -196,7 +196,6 @@ def test_a_small_barge_solved_with_capytaine_is_symmetric_and_follows_long_waves
     pytest.importorskip("capytaine")
     from hooksim_core.hydro.database import HEAVE, SWAY, frequency_response, rigid_body_mass_matrix
     from hooksim_core.io.capytaine import compute_database
-    from hooksim_core.io.toml import case_study_vessel
 
     mass = 1025.0 * 30.0 * 10.0 * 3.0 * 0.7
     hull = parametric_hull(30.0, 10.0, 3.0, mass / 1025.0, bilge_radius_m=1.0)
@@ -213,6 +212,6 @@ def test_a_small_barge_solved_with_capytaine_is_symmetric_and_follows_long_waves
     )
     assert db.provenance["mesh"]["lid_panels"] > 0
     assert db.hydrostatic_stiffness[3, 3] == pytest.approx(mass * 9.80665 * 1.0, rel=1e-6)
-    response = frequency_response(db, case_study_vessel(), db.omega_rad_s, np.radians([0.0, 180.0]))
+    response = frequency_response(db, case_study.vessel(), db.omega_rad_s, np.radians([0.0, 180.0]))
     assert abs(response.motion[0, 1, HEAVE]) == pytest.approx(1.0, abs=0.01)
     assert np.abs(response.motion[:, :, SWAY]).max() < 1e-9

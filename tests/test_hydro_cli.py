@@ -7,7 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from hooksim_core.hydro.database import case_study_database, load_database
+from hooksim_core import case_study
+from hooksim_core.hydro.database import load_database
 
 
 def hooksim(capsys, *args: str, check: bool = True) -> tuple[int, str, str]:
@@ -75,7 +76,7 @@ def test_plot_writes_a_png(capsys, tmp_path):
 def test_import_wamit_files(capsys, tmp_path):
     from test_hydro_wamit import write_wamit
 
-    full = case_study_database()
+    full = case_study.hydro_database()
     db = full.replace(
         omega_rad_s=full.omega_rad_s[::10],
         added_mass=full.added_mass[::10],
@@ -136,7 +137,7 @@ def test_import_capytaine_netcdf(capsys, tmp_path):
     pytest.importorskip("netCDF4")
     from hooksim_core.io.capytaine import dataset_from_database
 
-    db = case_study_database()
+    db = case_study.hydro_database()
     ds = dataset_from_database(db, cg_m=(1.0, 0.0, -0.5)).drop_vars("center_of_mass")
     cpt.export_dataset(str(tmp_path / "ship.nc"), ds)
     out = tmp_path / "from_nc.npz"

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
 from hooksim_core.hydro.database import (
     MIRROR_SIGN,
     ROLL,
     SWAY,
     HydroDatabase,
-    case_study_database,
     full_circle,
     interpolate_excitation,
     interpolate_radiation,
@@ -27,7 +27,7 @@ from hooksim_core.hydro.database import (
 
 @pytest.fixture(scope="module")
 def db():
-    return case_study_database()
+    return case_study.hydro_database()
 
 
 def tiny(**changes):

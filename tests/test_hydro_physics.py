@@ -11,13 +11,13 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.hydro.database import (
     HEAVE,
     PITCH,
     ROLL,
     SWAY,
     YAW,
-    case_study_database,
     equivalent_roll_damping,
     frequency_response,
     interpolate_radiation,
@@ -26,19 +26,18 @@ from hooksim_core.hydro.database import (
     shift_reference_point,
     wavenumber,
 )
-from hooksim_core.io.toml import case_study_vessel
 
 HEAD, BEAM, FOLLOWING = math.pi, math.pi / 2, 0.0
 
 
 @pytest.fixture(scope="module")
 def db():
-    return case_study_database()
+    return case_study.hydro_database()
 
 
 @pytest.fixture(scope="module")
 def vessel():
-    return case_study_vessel()
+    return case_study.vessel()
 
 
 @pytest.fixture(scope="module")

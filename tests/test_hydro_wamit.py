@@ -7,8 +7,9 @@ import shutil
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.hydro.database import case_study_database, shift_reference_point, wavenumber
+from hooksim_core.hydro.database import shift_reference_point, wavenumber
 from hooksim_core.io.wamit import (
     motions_at_cg,
     read_wamit,
@@ -21,7 +22,7 @@ from hooksim_core.io.wamit import (
 
 @pytest.fixture(scope="module")
 def db():
-    full = case_study_database()
+    full = case_study.hydro_database()
     # a few frequencies and headings keep the files small
     return full.replace(
         omega_rad_s=full.omega_rad_s[::8],
@@ -130,9 +131,8 @@ def test_round_trip_through_capytaines_wamit_exporter(db, tmp_path):
 
 def test_the_4_file_gives_motions_at_the_cg(db, tmp_path):
     from hooksim_core.hydro.database import frequency_response
-    from hooksim_core.io.toml import case_study_vessel
 
-    response = frequency_response(db, case_study_vessel(), db.omega_rad_s, db.heading_rad)
+    response = frequency_response(db, case_study.vessel(), db.omega_rad_s, db.heading_rad)
     origin = np.array([-4.0, 0.0, 0.31])
     # motions of the origin, phase at the origin: what WAMIT would write with XBODY = 0
     from hooksim_core.hydro.database import rigid_body_transform

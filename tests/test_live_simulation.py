@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.model.dynamics import BatchState, build_model, integrate
 from hooksim_core.model.linear import static_equilibrium
@@ -21,15 +21,15 @@ from hooksim_core.onboard.live import (
 )
 from hooksim_core.waves.sea_state import EarthSeaState
 
-VESSEL, LIFT = case_study_vessel(), case_study_lift()
+VESSEL, LIFT = case_study.vessel(), case_study.lift()
 SEA = EarthSeaState(hs_m=2.0, tp_s=9.0, direction_from_rad=-math.radians(75.0))
 
 
 @pytest.fixture(scope="module")
 def response():
-    from hooksim_core.waves.linear_response import provisional_case_study_response
+    from hooksim_core.waves.linear_response import closed_form_response
 
-    return provisional_case_study_response(VESSEL)
+    return closed_form_response(VESSEL)
 
 
 def live(response, **kwargs) -> LiveSimulation:

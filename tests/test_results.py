@@ -5,19 +5,19 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.analyses.results import (
     dynamic_amplification_factor,
     pooled_summary,
     realisation_summary,
     static_bending_moment_upright_nm,
 )
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
 from hooksim_core.model.dynamics import N_INPUTS, BatchState, build_model, integrate
 from hooksim_core.model.linear import static_equilibrium
 
 
 def test_calm_water_at_equilibrium_gives_the_static_values():
-    vessel, lift = case_study_vessel(), case_study_lift()
+    vessel, lift = case_study.vessel(), case_study.lift()
     model = build_model(vessel, lift)
     y0 = np.zeros(6)
     y0[:3] = static_equilibrium(model)

@@ -26,7 +26,7 @@ def test_json_per_realisation_and_pooled(tmp_path):
         assert entry["tp_realised_s"] == pytest.approx(9.0, rel=0.05)
         assert entry["hs_realised_m"] == pytest.approx(4 * entry["m0"] ** 0.5)
     assert [e["realisation"] for e in summary["realisations"]] == [0, 1, 2]
-    assert "PROVISIONAL" in summary["response"]
+    assert summary["response"].startswith("hydro database <embedded case_study_hydro.npz>")  # as the analyses
     with out.open() as handle:
         rows = list(csv.reader(handle))
     assert tuple(rows[0]) == ("time_s", "elevation_m") + INPUT_CHANNELS
@@ -43,6 +43,15 @@ def test_text_output_and_significant_period():
     summary = json.loads(hooksim("seaway", "--hs", "2", "--ts", "9.5", "--heading-deg", "0", "--gamma", "3.3",
                                  "--seeds", "1", "--duration", "600", "--json").stdout)  # fmt: skip
     assert summary["sea_state"]["t1_s"] == pytest.approx(9.5)
+
+
+def test_a_sea_beyond_the_response_database_warns_in_one_line():
+    result = hooksim(
+        "seaway", "--hs", "1", "--tp", "4", "--heading-deg", "90", "--seeds", "1", "--duration", "600"
+    )
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hooksim: warning: ")
+    assert "outside the frequency range 0.1 .. 2 rad/s of the response database" in lines[0]
 
 
 def test_every_option_has_help_with_units():

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
 from hooksim_core.waves.equivalent_wave import (
     atan2,
@@ -14,7 +15,7 @@ from hooksim_core.waves.equivalent_wave import (
     fit_matrix,
     height_and_crest,
 )
-from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.linear_response import closed_form_response
 from hooksim_core.waves.seaway import SeaState, TimeGrid, batch_components
 from hooksim_core.waves.synthesis import S_A, S_B, BatchSynthesis, StreamingSynthesis, signal_coefficients
 
@@ -66,7 +67,7 @@ def test_coefficient_synthesis_equals_fitting_synthesised_elevations():
     np.testing.assert_allclose(h2, height, atol=1e-10)
     np.testing.assert_allclose(np.angle(np.exp(2j * math.pi * (c2 - crest) / L)), 0.0, atol=1e-9)
     # (b) the synthesis channels, FFT and streaming
-    response = provisional_case_study_response()
+    response = closed_form_response(case_study.vessel())
     np.testing.assert_allclose(
         signal_coefficients(response, components, L)[[S_A, S_B]],
         g * components.complex_amplitude,

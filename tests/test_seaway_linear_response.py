@@ -6,16 +6,16 @@ import warnings
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.io.toml import case_study_vessel
 from hooksim_core.model.description import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from hooksim_core.waves.linear_response import (
     MIRROR_SIGN,
     FrequencyRangeWarning,
     LinearResponse,
     check_frequency_range,
-    provisional_case_study_response,
-    provisional_transfer,
+    closed_form_response,
+    closed_form_transfer,
 )
 from hooksim_core.waves.seaway import SeaState, TimeGrid
 from hooksim_core.waves.synthesis import BatchSynthesis
@@ -34,12 +34,12 @@ def full_circle_response(step_deg=15.0):
 
 @pytest.fixture(scope="module")
 def vessel():
-    return case_study_vessel()
+    return case_study.vessel()
 
 
 @pytest.fixture(scope="module")
 def provisional(vessel):
-    return provisional_case_study_response(vessel)
+    return closed_form_response(vessel)
 
 
 def test_interpolation_is_exact_at_the_nodes_and_linear_between(provisional):
@@ -116,7 +116,7 @@ def test_provisional_low_frequency_limits(vessel):
     w = 0.005  # k = 2.5e-6 rad/m: k T, k L << 1
     k = w**2 / GRAVITY_M_S2
     mu = np.radians([0.0, 30.0, 90.0, 150.0, 180.0])
-    h = provisional_transfer(w, mu, vessel)
+    h = closed_form_transfer(w, mu, vessel)
     np.testing.assert_allclose(h[2, -1], 1.0, atol=1e-4)  # heave follows the wave in head seas
     np.testing.assert_allclose(h[2], 1.0, atol=1e-4)  # ... and in any direction in long waves
     np.testing.assert_allclose(h[3], -1j * k * np.cos(mu), rtol=1e-4, atol=1e-12)  # follows the slope
@@ -150,6 +150,6 @@ def test_provisional_heave_and_pitch_amplitudes_are_the_jmo_closed_forms(vessel)
         / ((ke * length) ** 2 * length)
         * (np.sin(ke * length / 2) - ke * length / 2 * np.cos(ke * length / 2))
     )
-    h = provisional_transfer(w, mu, vessel)
+    h = closed_form_transfer(w, mu, vessel)
     np.testing.assert_allclose(np.abs(h[2]), heave, rtol=1e-9)
     np.testing.assert_allclose(np.abs(h[3]), pitch, rtol=1e-7)

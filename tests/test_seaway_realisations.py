@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.linear_response import closed_form_response
 from hooksim_core.waves.seaway import (
     SeaState,
     TimeGrid,
@@ -24,7 +25,7 @@ LENGTH_M = 150.0
 
 @pytest.fixture(scope="module")
 def response():
-    return provisional_case_study_response()
+    return closed_form_response(case_study.vessel())
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.io.toml import case_study_lift, case_study_vessel
 from hooksim_core.model.dynamics import (
     I_DDHEAVE,
     I_DHEAVE,
@@ -22,7 +22,7 @@ from hooksim_core.model.dynamics import (
     integrate,
     integrate_rows,
 )
-from hooksim_core.waves.linear_response import provisional_case_study_response
+from hooksim_core.waves.linear_response import closed_form_response
 from hooksim_core.waves.seaway import SeaState, TimeGrid, WaveComponents
 from hooksim_core.waves.synthesis import (
     N_SIGNALS,
@@ -39,7 +39,7 @@ L = 150.0
 
 @pytest.fixture(scope="module")
 def response():
-    return provisional_case_study_response()
+    return closed_form_response(case_study.vessel())
 
 
 def expected_regular(response, omega, mu, amplitude, phase, t):
@@ -140,8 +140,8 @@ def test_chunks_concatenate_to_the_whole_run_with_one_sample_overlap(response):
 
 def test_one_chunk_drives_the_integrator(response):
     """The layout is what integrate() reads: beam seas Hs 2 m, Tp 9 s, the case-study ship and lift."""
-    vessel = case_study_vessel()
-    model = build_model(vessel, case_study_lift())
+    vessel = case_study.vessel()
+    model = build_model(vessel, case_study.lift())
     sea = SeaState(2.0, 9.0, math.radians(90.0), 10.0, gamma=3.3)
     dt = 0.2
     chunk = next(iter_input_chunks(response, sea, vessel.length_pp_m, 3, range(4), 600.0, dt, chunk_s=600.0))
@@ -160,8 +160,8 @@ def test_integrating_from_channel_series_equals_integrating_chunks_to_the_bit(re
     """integrate_rows on fft_channel_series (what the capability search runs) against integrate on the
     chunks of iter_chunks: the same inputs, the same states, statistics and outputs, bit for bit; lanes
     may share a row at different scales, partial blocks included, split into two calls at any sample."""
-    vessel = case_study_vessel()
-    model = build_model(vessel, case_study_lift())
+    vessel = case_study.vessel()
+    model = build_model(vessel, case_study.lift())
     sea = SeaState(2.0, 9.0, math.radians(80.0), 10.0, gamma=3.3)
     dt = 0.2
     grid = TimeGrid.for_duration(300.0, dt)

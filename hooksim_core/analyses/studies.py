@@ -17,7 +17,8 @@ import numpy as np
 
 from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.analyses.capability_table import CapabilityTable
-from hooksim_core.analyses.results import static_bending_moment_upright_nm
+from hooksim_core.analyses.results import dynamic_amplification_factor
+from hooksim_core.hydro.hull import Hull
 from hooksim_core.model.description import GRAVITY_M_S2, Lift, LiftConfig, Vessel
 from hooksim_core.model.dynamics import (
     DEFAULT_DT_S,
@@ -53,22 +54,7 @@ SYNTHESIS_BLOCK = 32  # realisations synthesised together (two of the kernel's 1
 Progress = Callable[[float], None]  # called with the fraction done, 0 .. 1
 
 
-def default_response(vessel: Vessel) -> LinearResponse:
-    """The linear responses used when none is given: for the case-study vessel its shipped BEM database
-    (``hooksim_core/data/case_study_hydro.npz``, Capytaine); for any other vessel the closed-form
-    box-hull estimate of ``linear_response.provisional_case_study_response`` (rough: bring a database)."""
-    from hooksim_core.io.toml import case_study_vessel
-
-    if vessel.name == case_study_vessel().name:
-        from hooksim_core.hydro.database import case_study_linear_response
-
-        return case_study_linear_response(vessel)
-    from hooksim_core.waves.linear_response import provisional_case_study_response
-
-    return provisional_case_study_response(vessel)
-
-
-def analysis_model(vessel: Vessel, lift: Lift, hull=None) -> CoupledModel:
+def analysis_model(vessel: Vessel, lift: Lift, hull: Hull | None = None) -> CoupledModel:
     """The model the analyses integrate: with a hull, the righting lever in the equivalent wave
     (``hydrostatics.lever_table``, from the on-disk cache of ``hydro.lever_cache`` or built, about 2 s);
     without, the vessel's calm-water GZ curve."""
@@ -467,12 +453,11 @@ def daf_curve(
     hs = np.asarray(list(hs_m), dtype=float)
     wanted = [(0, 0, float(h)) for h in hs]
     state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
-    static = static_bending_moment_upright_nm(lift)
     daf = np.empty(len(hs))
     for i in range(len(hs)):
         lanes = slice(i * n_seeds, (i + 1) * n_seeds)
         broke = np.any(state.status[lanes] != STATUS_OK)
-        daf[i] = math.nan if broke else state.stats[lanes, 16].max() / static
+        daf[i] = math.nan if broke else dynamic_amplification_factor(state.stats[lanes], lift)
     return DafCurve(
         float(peak_period_s), hs, daf, len(hs) * n_seeds * grid.n_steps * dt_s, time.perf_counter() - start
     )
@@ -485,20 +470,20 @@ ONBOARD_ENCOUNTER_ANGLES_DEG = tuple(range(0, 360, 15))
 def capability_table(
     vessel: Vessel,
     lift: Lift,
+    response: LinearResponse,
+    hull: Hull | None,
     progress: Progress | None = None,
     n_seeds: int = 3,
     duration_s: float = 3000.0,
 ) -> CapabilityTable:
     """A capability table for a lift configuration met on board (what the ROS advisor computes when the
     lift changes to one without a table): both paper criteria at 0.2 m/s, Tp 5 .. 15 s, every 15 deg,
-    shorter runs than a planning study (3 x 3000 s, about a minute on two cores)."""
-    from hooksim_core.io.toml import case_study_vessel, load_vessel_hull
-
-    hull = load_vessel_hull() if vessel.name == case_study_vessel().name else None
+    shorter runs than a planning study (3 x 3000 s, about a minute on two cores).  ``response``: the
+    vessel's linear response; ``hull``: for the righting lever in waves (None: the calm-water GZ curve)."""
     result = capability(
         vessel,
         lift,
-        default_response(vessel),
+        response,
         ONBOARD_PEAK_PERIODS_S,
         np.radians(ONBOARD_ENCOUNTER_ANGLES_DEG),
         [Criterion("relative", 0.2), Criterion("absolute", 0.2)],

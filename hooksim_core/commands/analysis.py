@@ -6,14 +6,20 @@ import argparse
 import csv
 import math
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hooksim_core.cli import add_description_args, finite_float, load_descriptions, positive_float, print_json
 from hooksim_core.errors import InputError
 
+if TYPE_CHECKING:
+    from hooksim_core.case_study import VesselData
+    from hooksim_core.model.description import Lift
+    from hooksim_core.model.dynamics import CoupledModel
 
-def number_list(text: str, inclusive: bool = True, wrap_360: bool = False) -> list[float]:
+
+def number_list(text: str, wrap_360: bool = False) -> list[float]:
     """ "7,9.5,12" or "start:stop:step" (stop included when on the grid; with wrap_360, 360 = 0 dropped)."""
     try:
         if ":" in text:
@@ -39,25 +45,11 @@ def _headings(text: str) -> list[float]:
     return number_list(text, wrap_360=True)
 
 
-def _response(vessel):
-    from hooksim_core.analyses.studies import default_response
-
-    return default_response(vessel)
-
-
-def _model(args: argparse.Namespace, vessel, lift):
+def _model(args: argparse.Namespace, data: VesselData, lift: Lift) -> CoupledModel:
     """The analysis model: the equivalent-wave lever table when the vessel has a hull and --lever waves."""
     from hooksim_core.analyses.studies import analysis_model
-    from hooksim_core.io.toml import load_vessel_hull
 
-    hull = None
-    if args.lever == "waves":
-        try:
-            hull = load_vessel_hull(args.vessel)
-        except InputError as exc:
-            if "no [hull] table" not in str(exc):
-                raise
-    return analysis_model(vessel, lift, hull)
+    return analysis_model(data.vessel, lift, data.hull() if args.lever == "waves" else None)
 
 
 def _progress(label: str, quiet: bool):
@@ -78,7 +70,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.studies import run_seaway
     from hooksim_core.model.dynamics import OUTPUT_CHANNELS
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
     sea = _sea_state(args.hs, args.tp, args.heading_deg, args)
     record = bool(args.out or args.plot)
     if args.out and not args.out.endswith((".csv", ".npz")):
@@ -88,8 +80,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     bar = _progress("simulate", args.quiet)
     start = time.perf_counter()
     run = run_seaway(
-        _model(args, vessel, lift),
-        _response(vessel),
+        _model(args, data, lift),
+        data.linear_response(),
         sea,
         range(args.seeds),
         args.duration,
@@ -150,13 +142,14 @@ def cmd_rao(args: argparse.Namespace) -> int:
     from hooksim_core.model.dynamics import build_model
     from hooksim_core.model.linear import natural_modes
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
+    vessel = data.vessel
     if args.tugger_damping is not None:
         if not 0.0 <= args.tugger_damping <= 2.0:
             raise InputError(f"--tugger-damping {args.tugger_damping} is out of range: 0 .. 2 of critical")
         lift = dataclasses.replace(lift, tugger_damping_ratio=args.tugger_damping)
     omega = np.linspace(args.omega_min, args.omega_max, 1201)
-    rao = roll_rao(vessel, lift, _response(vessel), omega, math.radians(args.heading_deg))
+    rao = roll_rao(vessel, lift, data.linear_response(), omega, math.radians(args.heading_deg))
     result = {
         "heading_deg": args.heading_deg,
         "omega_rad_s": rao.omega_rad_s.tolist(),
@@ -204,7 +197,8 @@ def cmd_capability(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.capability_table import write_capability_table
     from hooksim_core.analyses.studies import capability
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
+    vessel = data.vessel
     criteria = [Criterion.parse(c) for c in (args.criterion or ["relative:0.2", "absolute:0.2"])]
     if not args.tol_m > 0:
         raise InputError(f"--tol-m {args.tol_m} must be > 0 [m]")
@@ -212,7 +206,7 @@ def cmd_capability(args: argparse.Namespace) -> int:
     result = capability(
         vessel,
         lift,
-        _response(vessel),
+        data.linear_response(),
         args.tp,
         np.radians(args.headings_deg),
         criteria,
@@ -269,16 +263,18 @@ def cmd_capability(args: argparse.Namespace) -> int:
 def cmd_daf(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.studies import daf_curve
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
+    vessel = data.vessel
     bar = _progress("daf", args.quiet)
-    model = _model(args, vessel, lift)
+    model = _model(args, data, lift)
+    response = data.linear_response()
     curves = []
     for i, tp in enumerate(args.tp):
         curves.append(
             daf_curve(
                 vessel,
                 lift,
-                _response(vessel),
+                response,
                 tp,
                 args.hs,
                 math.radians(args.heading_deg),

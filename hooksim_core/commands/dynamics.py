@@ -12,7 +12,8 @@ from hooksim_core.cli import add_description_args, finite_float, load_descriptio
 def cmd_eigen(args: argparse.Namespace) -> int:
     from hooksim_core.model.linear import eigen_summary
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
+    vessel = data.vessel
     summary = eigen_summary(vessel, lift)
     if args.json:
         print_json(summary)
@@ -31,7 +32,8 @@ def cmd_decay(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.decay import free_decay
     from hooksim_core.model.dynamics import OUTPUT_CHANNELS, build_model
 
-    vessel, lift = load_descriptions(args)
+    data, lift = load_descriptions(args)
+    vessel = data.vessel
     if args.no_load:
         lift = lift.without_load()
     result = free_decay(

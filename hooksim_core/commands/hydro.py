@@ -22,21 +22,19 @@ PLOT_HEADINGS = "0,45,90,135,180"
 
 
 def _vessel(args: argparse.Namespace):  # noqa: ANN202 - Vessel
-    from hooksim_core.io.toml import load_vessel
+    from hooksim_core.case_study import load_vessel_data
 
-    return load_vessel(args.vessel)
+    return load_vessel_data(args.vessel).vessel
 
 
 def _vessel_toml(args: argparse.Namespace) -> tuple[dict, str]:
-    """The raw vessel TOML (for what the Vessel object does not keep: dry radii, [hull]) and its name."""
+    """The raw vessel TOML (for what the Vessel object does not keep: the dry radii) and its name."""
     import tomllib
-    from importlib import resources
 
-    from hooksim_core.io.toml import CASE_STUDY_VESSEL_FILE
+    from hooksim_core.case_study import DATA_DIR, VESSEL_FILE
 
     if args.vessel is None:
-        text = resources.files("hooksim_core").joinpath("data", CASE_STUDY_VESSEL_FILE).read_text()
-        return tomllib.loads(text), f"<embedded {CASE_STUDY_VESSEL_FILE}>"
+        return tomllib.loads((DATA_DIR / VESSEL_FILE).read_text("utf-8")), f"<embedded {VESSEL_FILE}>"
     with open(args.vessel, "rb") as handle:  # load_vessel has checked it already
         return tomllib.load(handle), args.vessel
 
@@ -79,11 +77,10 @@ def _hull_sections(args: argparse.Namespace, vessel):  # noqa: ANN001, ANN202 - 
     if args.hull == "parametric":
         return parametric()
     if args.hull == "vessel":
-        if "hull" not in _vessel_toml(args)[0]:
-            return parametric()
-        from hooksim_core.io.toml import load_vessel_hull
+        from hooksim_core.case_study import load_vessel_data
 
-        return hull_sections_from_hull(load_vessel_hull(args.vessel))
+        hull = load_vessel_data(args.vessel).hull()
+        return parametric() if hull is None else hull_sections_from_hull(hull)
     from hooksim_core.hydro.hull import load_hull
 
     return hull_sections_from_hull(load_hull(args.hull))
@@ -167,9 +164,10 @@ def cmd_compute(args: argparse.Namespace) -> int:
 
 
 def _load_db(args: argparse.Namespace):  # noqa: ANN202 - HydroDatabase
+    from hooksim_core import case_study
     from hooksim_core.hydro.database import load_database
 
-    return load_database(args.db)
+    return case_study.hydro_database() if args.db is None else load_database(args.db)
 
 
 def cmd_info(args: argparse.Namespace) -> int:

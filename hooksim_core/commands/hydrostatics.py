@@ -50,12 +50,18 @@ def _plot(path: str, summary: dict, vessel_name: str) -> None:
 def cmd_hydrostatics(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from hooksim_core.case_study import load_vessel_data
     from hooksim_core.hydro.hull import load_hull
     from hooksim_core.hydro.hydrostatics import gz_curve, lever_in_wave
-    from hooksim_core.io.toml import load_vessel, load_vessel_hull
 
-    vessel = load_vessel(args.vessel)
-    hull = load_hull(args.hull) if args.hull else load_vessel_hull(args.vessel)
+    data = load_vessel_data(args.vessel)
+    vessel = data.vessel
+    hull = load_hull(args.hull) if args.hull else data.hull()
+    if hull is None:
+        raise InputError(
+            f'{args.vessel}: no [hull] table: give the hull as [hull] offsets_file = "<file>.offsets" '
+            "(relative to the vessel file; see docs/hull-format.md) or --hull FILE"
+        )
     curve = gz_curve(hull, vessel, args.heel_max_deg, args.heel_step_deg, free_trim=not args.fixed_trim)
     fc = curve.condition
     up = fc.upright

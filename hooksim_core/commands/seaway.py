@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import sys
-import warnings
 
 import numpy as np
 
@@ -88,9 +86,8 @@ def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float
 
 
 def cmd_seaway(args: argparse.Namespace) -> int:
-    from hooksim_core.io.toml import load_vessel
+    from hooksim_core.case_study import load_vessel_data
     from hooksim_core.model.dynamics import INPUT_CHANNELS
-    from hooksim_core.waves.linear_response import provisional_case_study_response
     from hooksim_core.waves.seaway import TimeGrid
     from hooksim_core.waves.spectra import period_from_tp
     from hooksim_core.waves.synthesis import BatchSynthesis
@@ -100,16 +97,12 @@ def cmd_seaway(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise InputError(f"--seed = {args.seed}: must be an integer >= 0")
     sea = _sea_state(args)
-    vessel = load_vessel(args.vessel)
+    data = load_vessel_data(args.vessel)
     grid = TimeGrid.for_duration(args.duration, args.dt)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        response = provisional_case_study_response(vessel)
-        synthesis = BatchSynthesis(response, sea, vessel.length_pp_m, args.seed, grid, args.amplitudes)
-        realisations = list(range(args.seeds))
-        elevation = synthesis.elevation(realisations)
-    for w in caught:
-        print(f"hooksim: warning: {w.message}", file=sys.stderr)
+    response = data.linear_response()
+    synthesis = BatchSynthesis(response, sea, data.vessel.length_pp_m, args.seed, grid, args.amplitudes)
+    realisations = list(range(args.seeds))
+    elevation = synthesis.elevation(realisations)
     segment = min(args.welch_segment, grid.duration_s)
     per, pooled, (omega, density) = _stats(elevation, grid.sample_dt_s, segment, sea.hs_m)
     for r, entry in zip(realisations, per, strict=True):

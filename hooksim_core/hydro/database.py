@@ -38,7 +38,6 @@ import json
 import math
 import os
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -46,10 +45,10 @@ import numpy as np
 
 from hooksim_core.errors import InputError
 from hooksim_core.model.description import Vessel
+from hooksim_core.waves.linear_response import LinearResponse
 
 FORMAT = "hooksim-hydro/1"
 TIME_CONVENTION = "exp(-i omega t)"
-CASE_STUDY_HYDRO_FILE = "case_study_hydro.npz"
 
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 SURGE, SWAY, HEAVE, ROLL, PITCH, YAW = range(6)
@@ -328,27 +327,21 @@ def save_database(db: HydroDatabase, path: str | os.PathLike[str]) -> Path:
     return path
 
 
-def load_database(path: str | os.PathLike[str] | None = None) -> HydroDatabase:
-    """Read a ``hooksim-hydro/1`` npz file; ``None`` = the shipped case-study database.
+def load_database(path: str | os.PathLike[str], shown_as: str | None = None) -> HydroDatabase:
+    """Read a ``hooksim-hydro/1`` npz file (the shipped case-study database:
+    :func:`hooksim_core.case_study.hydro_database`).  ``shown_as``: the file's name in messages and
+    ``HydroDatabase.source`` (default: ``path`` as given).
 
     Raises
     ------
     InputError
         File missing or not an npz of this format, a field missing or of the wrong shape, NaN values.
     """
-    if path is None:
-        source = f"<embedded {CASE_STUDY_HYDRO_FILE}>"
-        opener = resources.files("hooksim_core").joinpath("data", CASE_STUDY_HYDRO_FILE).open
-    else:
-        source = str(path)
-        if not Path(path).is_file():
-            raise InputError(f"{source}: file not found")
-
-        def opener(mode: str = "rb"):  # noqa: ANN202 - mirrors Traversable.open
-            return open(path, mode)
-
+    source = str(path) if shown_as is None else shown_as
+    if not Path(path).is_file():
+        raise InputError(f"{source}: file not found")
     try:
-        with opener("rb") as handle, np.load(handle, allow_pickle=False) as data:
+        with open(path, "rb") as handle, np.load(handle, allow_pickle=False) as data:
             contents = {name: data[name] for name in data.files}
     except (OSError, ValueError, EOFError) as exc:
         raise InputError(f"{source}: not a {FORMAT} npz file ({exc})") from None
@@ -368,11 +361,6 @@ def load_database(path: str | os.PathLike[str] | None = None) -> HydroDatabase:
         kwargs[name] = float(kwargs[name])
     kwargs["time_convention"] = str(kwargs["time_convention"])
     return HydroDatabase(**kwargs, provenance=provenance)
-
-
-def case_study_database() -> HydroDatabase:
-    """The shipped database of the case-study vessel (``hooksim_core/data/case_study_hydro.npz``)."""
-    return load_database(None)
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -620,15 +608,13 @@ def linear_response(
     heading_rad: np.ndarray | None = None,
     *,
     roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
-):  # noqa: ANN201 - returns hooksim_core.waves.linear_response.LinearResponse
+) -> LinearResponse:
     """The seaway's :class:`~hooksim_core.waves.linear_response.LinearResponse` from this database.
 
     Channels (surge, sway, heave, pitch, yaw, n_e,sy) at the CG, see :func:`frequency_response` and
     :func:`linear_transfer`; defaults: the database's frequencies refined four times (the roll resonance
     in sway and yaw is sharp), the headings around the full circle.
     """
-    from hooksim_core.waves.linear_response import LinearResponse
-
     response = frequency_response(db, vessel, omega_rad_s, heading_rad, roll_amplitude_rad=roll_amplitude_rad)
     tool = " ".join(str(db.provenance[k]) for k in ("tool", "tool_version") if k in db.provenance)
     return LinearResponse(
@@ -637,13 +623,6 @@ def linear_response(
         transfer=linear_transfer(response),
         source=f"hydro database {db.source}" + (f" ({tool})" if tool else ""),
     )
-
-
-def case_study_linear_response(vessel: Vessel | None = None):  # noqa: ANN201 - LinearResponse
-    """:func:`linear_response` of the shipped database for the case-study vessel (or ``vessel``)."""
-    from hooksim_core.io.toml import case_study_vessel
-
-    return linear_response(case_study_database(), case_study_vessel() if vessel is None else vessel)
 
 
 def roll_natural_frequency(db: HydroDatabase) -> float:

@@ -31,7 +31,6 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +38,6 @@ import numpy as np
 from hooksim_core.errors import InputError, read_text
 
 OFFSETS_FORMAT = "hooksim-offsets/1"
-CASE_STUDY_HULL_FILE = "case_study_hull.offsets"
 UNITS_TO_M = {"m": 1.0, "mm": 1.0e-3}
 SECTION_KINDS = ("symmetric", "full")
 MIN_STATIONS = 2
@@ -486,13 +484,15 @@ def parse_offsets(text: str, source: str) -> Hull:
     return _build(name or Path(source).stem, source, symmetric, xs, sections)
 
 
-def load_hull(path: str | os.PathLike[str] | None = None) -> Hull:
+def load_hull(path: str | os.PathLike[str], shown_as: str | None = None) -> Hull:
     """Read a ``hooksim-offsets/1`` file.
 
     Parameters
     ----------
-    path : str or os.PathLike or None
-        The file; None reads the embedded case-study hull (``hooksim_core/data/case_study_hull.offsets``).
+    path : str or os.PathLike
+        The file (the embedded case-study hull: :func:`hooksim_core.case_study.hull`).
+    shown_as : str or None
+        The file's name in messages and ``Hull.source`` (default: ``path`` as given).
 
     Returns
     -------
@@ -507,13 +507,8 @@ def load_hull(path: str | os.PathLike[str] | None = None) -> Hull:
         half section not starting on the centreline or with a negative half-breadth, a full section not
         closed, a section crossing itself.  The message names the file and the line.
     """
-    if path is None:
-        source = f"hooksim_core/data/{CASE_STUDY_HULL_FILE}"
-        read = resources.files("hooksim_core").joinpath("data", CASE_STUDY_HULL_FILE).read_bytes
-    else:
-        source = os.fspath(path)
-        read = Path(source).read_bytes
-    return parse_offsets(read_text(read, source, "an offsets file"), source)
+    source = os.fspath(path) if shown_as is None else shown_as
+    return parse_offsets(read_text(Path(path).read_bytes, source, "an offsets file"), source)
 
 
 def format_offsets(hull: Hull, *, header_comment: str = "", digits: int = 4) -> str:

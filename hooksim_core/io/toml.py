@@ -1,10 +1,10 @@
 """Readers for the human-written TOML descriptions ``hooksim-vessel/1`` and ``hooksim-lift/1``.
 
 The formats are documented field by field in ``docs/file-formats.md``; the embedded case study
-(``hooksim_core/data/case_study_*.toml``) is the example.  Every key carries its unit in its name
-(``_t`` tonnes, ``_m`` metres, ``_deg`` degrees, ``_t_m2`` tonne metre^2, ``_nms`` N m s, ``_nms2`` N m s^2;
-no suffix = dimensionless).  The loaders convert to the SI units of
-:class:`~hooksim_core.model.description.Vessel` and :class:`~hooksim_core.model.description.Lift`.
+(``hooksim_core/data/case_study_*.toml``, loaded by :mod:`hooksim_core.case_study`) is the example.
+Every key carries its unit in its name (``_t`` tonnes, ``_m`` metres, ``_deg`` degrees, ``_t_m2`` tonne
+metre^2, ``_nms`` N m s, ``_nms2`` N m s^2; no suffix = dimensionless).  The loaders convert to the SI units
+of :class:`~hooksim_core.model.description.Vessel` and :class:`~hooksim_core.model.description.Lift`.
 
 Every defect of the input raises :class:`~hooksim_core.errors.InputError` whose message names the file, the
 ``table.key``, the value given and the allowed range with its unit, e.g.::
@@ -19,21 +19,17 @@ import math
 import os
 import tomllib
 from collections.abc import Callable, Iterable
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hooksim_core.errors import InputError, read_text
-from hooksim_core.hydro.hull import Hull, load_hull, parse_offsets
+from hooksim_core.hydro.hull import Hull, load_hull
 from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
 
 VESSEL_FORMAT = "hooksim-vessel/1"
 LIFT_FORMAT = "hooksim-lift/1"
-
-CASE_STUDY_VESSEL_FILE = "case_study_vessel.toml"
-CASE_STUDY_LIFT_FILE = "case_study_lift.toml"
 
 TONNE_KG = 1000.0
 
@@ -293,15 +289,10 @@ def _parse_toml(read: Callable[[], bytes], source: str) -> dict[str, Any]:
         raise InputError(f"{source}: TOML syntax error: {exc}") from None
 
 
-def _read_file(path: str | os.PathLike[str]) -> tuple[dict[str, Any], str]:
-    source = os.fspath(path)
-    return _parse_toml(Path(source).read_bytes, source), source
-
-
-def _read_embedded(filename: str) -> tuple[dict[str, Any], str]:
-    source = f"hooksim_core/data/{filename}"
-    resource = resources.files("hooksim_core").joinpath("data", filename)
-    return _parse_toml(resource.read_bytes, source), source
+def _read_file(path: str | os.PathLike[str], shown_as: str | None) -> tuple[dict[str, Any], str]:
+    """The parsed file and its name for messages (``shown_as``, default the path as given)."""
+    source = os.fspath(path) if shown_as is None else shown_as
+    return _parse_toml(Path(path).read_bytes, source), source
 
 
 _FORMAT_KIND = {VESSEL_FORMAT: "vessel", LIFT_FORMAT: "lift"}
@@ -339,11 +330,11 @@ def _readonly(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def _vessel_from_dict(data: dict[str, Any], source: str, default_name: str) -> Vessel:
+def _vessel_from_dict(data: dict[str, Any], source: str, folder: Path) -> Vessel:
     _check_format(data, source, VESSEL_FORMAT)
     _check_unknown_keys(data, _VESSEL_KEYS, source)
     top = _Table(data, source, "")
-    name = top.string("name", default=default_name)
+    name = top.string("name", default=Path(source).stem)
 
     mass = top.table("mass")
     mass_kg = mass.number("displacement_t", _Rule("t", gt=0.0)) * TONNE_KG
@@ -402,6 +393,7 @@ def _vessel_from_dict(data: dict[str, Any], source: str, default_name: str) -> V
         length_pp_m=length_pp_m,
         breadth_m=breadth_m,
         draught_m=draught_m,
+        hull_file=_hull_file(top, folder),
     )
 
 
@@ -439,96 +431,61 @@ def _righting_lever(table: _Table) -> tuple[np.ndarray, np.ndarray]:
     return _readonly(np.deg2rad(heel_deg)), _readonly(gz_m)
 
 
-def load_vessel(path: str | os.PathLike[str] | None = None) -> Vessel:
+def load_vessel(path: str | os.PathLike[str], shown_as: str | None = None) -> Vessel:
     """Read a ``hooksim-vessel/1`` TOML file.
 
     Parameters
     ----------
-    path : str or os.PathLike or None
-        The file to read; None reads the embedded case study (``hooksim_core/data/case_study_vessel.toml``).
+    path : str or os.PathLike
+        The file to read (the embedded case study: :func:`hooksim_core.case_study.vessel`).
+    shown_as : str or None
+        The file's name in messages (default: ``path`` as given).
 
     Returns
     -------
     Vessel
         In SI units: masses [kg], inertias [kg m^2], lengths [m], heel angles [rad], damping [N m s] and
-        [N m s^2].
+        [N m s^2]; ``hull_file`` the ``[hull] offsets_file``, resolved against the vessel file's folder.
 
     Raises
     ------
     InputError
         File not found or unreadable, TOML syntax error, unknown format version, unknown, missing or
         mistyped key, non-finite or out-of-range value.  The message names the file, the key, the value and
-        the allowed range.
+        the allowed range.  A hull file that does not exist is not an error here (a simulation on the
+        calm-water GZ curve does not need it): :func:`vessel_hull` reports it.
     """
-    if path is None:
-        data, source = _read_embedded(CASE_STUDY_VESSEL_FILE)
-        vessel = _vessel_from_dict(data, source, "case study vessel")
-    else:
-        data, source = _read_file(path)
-        vessel = _vessel_from_dict(data, source, Path(source).stem)
-    _hull_file(data, source, path is None, must_exist=False)
-    return vessel
+    data, source = _read_file(path, shown_as)
+    return _vessel_from_dict(data, source, Path(path).parent)
 
 
-def _hull_file(data: dict[str, Any], source: str, embedded: bool, must_exist: bool = True) -> Any:
-    """The ``[hull] offsets_file`` of a vessel file, resolved (None if not given).
-
-    The path is relative to the vessel file's folder (for the embedded case study: the package data).
-    Returns a :class:`pathlib.Path`, or an importlib resource for the embedded files.  ``load_vessel``
-    checks only the key (``must_exist=False``: a vessel file copied without its hull still loads for a
-    simulation); ``load_vessel_hull`` also that the file exists.
-    """
-    if "hull" not in data:
+def _hull_file(top: _Table, folder: Path) -> Path | None:
+    """The ``[hull] offsets_file`` of a vessel file, relative to the vessel file's ``folder`` (None if no
+    ``[hull]``)."""
+    if not top.has("hull"):
         return None
-    name = _Table(data, source, "").table("hull").string("offsets_file")
+    name = top.table("hull").string("offsets_file")
     if not name.strip():
-        raise InputError(
-            f"{source}: hull.offsets_file = {_fmt(name)} is empty: expected the offsets file's path"
-        )
-    if not must_exist:
-        return None
-    if embedded:
-        target: Any = resources.files("hooksim_core").joinpath("data", name)
-        shown = f"hooksim_core/data/{name}"
-    else:
-        target = Path(source).parent / name
-        shown = os.fspath(target)
-    if not target.is_file():
-        raise InputError(
-            f"{source}: hull.offsets_file = {_fmt(name)}: file not found: {shown} "
-            "(the path is relative to the vessel file's folder; see docs/hull-format.md)"
-        )
-    return target
+        raise top.error(f"hull.offsets_file = {_fmt(name)} is empty: expected the offsets file's path")
+    return folder / name
 
 
-def load_vessel_hull(path: str | os.PathLike[str] | None = None) -> Hull:
-    """The hull named by a vessel file's ``[hull] offsets_file`` (None: the embedded case study).
+def vessel_hull(vessel: Vessel) -> Hull | None:
+    """The hull a vessel file names (``vessel.hull_file``), read; None when it names none.
 
     Raises
     ------
     InputError
-        The vessel file has no ``[hull]`` table, or the offsets file is missing or invalid (the message
-        names the offsets file and its line).
+        The offsets file is missing or invalid (the message names the offsets file and its line).
     """
-    if path is None:
-        data, source = _read_embedded(CASE_STUDY_VESSEL_FILE)
-    else:
-        data, source = _read_file(path)
-    _check_unknown_keys(data, _VESSEL_KEYS, source)
-    target = _hull_file(data, source, path is None)
-    if target is None:
+    if vessel.hull_file is None:
+        return None
+    if not vessel.hull_file.is_file():
         raise InputError(
-            f'{source}: no [hull] table: give the hull as [hull] offsets_file = "<file>.offsets" '
-            "(relative to the vessel file; see docs/hull-format.md)"
+            f"{vessel.hull_file}: file not found: the hull.offsets_file of vessel {vessel.name!r} "
+            "(the path is relative to the vessel file's folder; see docs/hull-format.md)"
         )
-    if path is None:  # embedded: name it as the vessel file is named
-        return parse_offsets(target.read_bytes().decode("utf-8"), f"hooksim_core/data/{target.name}")
-    return load_hull(target)
-
-
-def case_study_vessel() -> Vessel:
-    """The OMAE 2014 case-study ship (DESIGN.md section 4), from the embedded description file."""
-    return load_vessel(None)
+    return load_hull(vessel.hull_file)
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -536,7 +493,7 @@ def case_study_vessel() -> Vessel:
 # --------------------------------------------------------------------------------------------------------
 
 
-def _lift_from_dict(data: dict[str, Any], source: str, default_name: str) -> Lift:
+def _lift_from_dict(data: dict[str, Any], source: str) -> Lift:
     _check_format(data, source, LIFT_FORMAT)
     _check_unknown_keys(data, _LIFT_KEYS, source)
     top = _Table(data, source, "")
@@ -544,7 +501,7 @@ def _lift_from_dict(data: dict[str, Any], source: str, default_name: str) -> Lif
     tip = _readonly(top.vector("crane_tip_ship_m", _Rule("m"), length=3, what=xyz))
     foundation = _readonly(top.vector("crane_foundation_ship_m", _Rule("m"), length=3, what=xyz))
     return Lift(
-        name=top.string("name", default=default_name),
+        name=top.string("name", default=Path(source).stem),
         crane_tip_ship_m=tip,
         rope_length_m=top.number("rope_length_m", _Rule("m", gt=0.0)),
         load_mass_kg=top.number("load_mass_t", _Rule("t", ge=0.0)) * TONNE_KG,
@@ -555,13 +512,15 @@ def _lift_from_dict(data: dict[str, Any], source: str, default_name: str) -> Lif
     )
 
 
-def load_lift(path: str | os.PathLike[str] | None = None) -> Lift:
+def load_lift(path: str | os.PathLike[str], shown_as: str | None = None) -> Lift:
     """Read a ``hooksim-lift/1`` TOML file.
 
     Parameters
     ----------
-    path : str or os.PathLike or None
-        The file to read; None reads the embedded case study (``hooksim_core/data/case_study_lift.toml``).
+    path : str or os.PathLike
+        The file to read (the embedded case study: :func:`hooksim_core.case_study.lift`).
+    shown_as : str or None
+        The file's name in messages (default: ``path`` as given).
 
     Returns
     -------
@@ -575,16 +534,8 @@ def load_lift(path: str | os.PathLike[str] | None = None) -> Lift:
         As for :func:`load_vessel`.  Whether the lift fits a vessel is checked separately by
         :func:`check_lift_fits_vessel`.
     """
-    if path is None:
-        data, source = _read_embedded(CASE_STUDY_LIFT_FILE)
-        return _lift_from_dict(data, source, "case study lift")
-    data, source = _read_file(path)
-    return _lift_from_dict(data, source, Path(source).stem)
-
-
-def case_study_lift() -> Lift:
-    """The OMAE 2014 case-study crane configuration (DESIGN.md section 4), from the embedded file."""
-    return load_lift(None)
+    data, source = _read_file(path, shown_as)
+    return _lift_from_dict(data, source)
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -607,7 +558,7 @@ def check_lift_fits_vessel(
     ----------
     lift, vessel : Lift, Vessel
     lift_source : str or os.PathLike or None
-        The lift's file name for the message (None: the case-study lift file).
+        The lift's file name for the message (None: the lift's name).
     vessel_source : str or os.PathLike or None
         The vessel's file name for the message (None: the vessel's name).
 
@@ -616,7 +567,7 @@ def check_lift_fits_vessel(
     InputError
         Naming the lift file, the key, the value and the allowed range [m].
     """
-    lsrc = os.fspath(lift_source) if lift_source is not None else f"hooksim_core/data/{CASE_STUDY_LIFT_FILE}"
+    lsrc = os.fspath(lift_source) if lift_source is not None else f"lift {lift.name!r}"
     vsrc = os.fspath(vessel_source) if vessel_source is not None else f"vessel {vessel.name!r}"
     keel_z = -vessel.kg_m
     for key, point in (

@@ -55,6 +55,7 @@ from hooksim_core.model.dynamics import (
 )
 from hooksim_core.model.linear import static_equilibrium
 from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.linear_response import LinearResponse
 from hooksim_core.waves.sea_state import EarthSeaState
 
 # Output channel indices (dynamics.OUTPUT_CHANNELS).
@@ -116,13 +117,13 @@ class LiveSimulation:
     sea : EarthSeaState
     ship_yaw_rad : float
         Mean heading (ENU) [rad].
+    response : LinearResponse
+        The ship's linear response (``hooksim_core.case_study.VesselData.linear_response``, as the analyses
+        use).
     seed : int
         Seaway seed; layer k of the blend uses realisation k of this seed.
     output_period_s : float
         Chunk length = time between samples [s].
-    response : LinearResponse, optional
-        The ship's linear response (default: ``analysis.default_response(vessel)``, as the analyses use:
-        the shipped BEM database for the case study, the closed-form estimate for other vessels).
     blend_time_s : float
         Fade time of a sea-state or heading change [s], >= 0.
     dt_max_s : float
@@ -143,9 +144,9 @@ class LiveSimulation:
     lift: Lift
     sea: EarthSeaState
     ship_yaw_rad: float
+    response: LinearResponse
     seed: int = 0
     output_period_s: float = 0.05
-    response: object | None = None
     blend_time_s: float = 60.0
     dt_max_s: float = DEFAULT_DT_S
     n_components: int | None = None
@@ -172,10 +173,6 @@ class LiveSimulation:
             raise InputError(f"blend time must be >= 0 s, got {self.blend_time_s!r}")
         self.n_steps = max(1, math.ceil(self.output_period_s / self.dt_max_s - 1e-9))
         self.dt_s = self.output_period_s / self.n_steps
-        if self.response is None:
-            from hooksim_core.analyses.studies import default_response
-
-            self.response = default_response(self.vessel)
         self.model = self._build(self.lift)
         self._reset_state()
         self._yaw_from = self.ship_yaw_rad

@@ -7,9 +7,10 @@ for a regular wave of complex amplitude A at the CG the response is Re{H A e^{-i
 -i omega H, accelerations -omega^2 H.  mu is the encounter angle of the wave's travel direction (0 = from
 astern, pi/2 = from starboard, pi = head seas); zero forward speed.
 
-Until issue 5 delivers BEM results, :func:`provisional_case_study_response` is a PROVISIONAL closed-form
-response of a box-like hull (Jensen, Mansour & Olsen 2004 for heave and pitch, long-wave limits for surge and
-sway, a waterplane estimate of the roll exciting moment).  It will be replaced.
+``hooksim_core.hydro.database.linear_response`` makes one from a hydrodynamic database (BEM).  For a
+vessel without one, :func:`closed_form_response` is a rough closed-form estimate for a box-like hull (Jensen,
+Mansour & Olsen 2004 for heave and pitch, long-wave limits for surge and sway, a waterplane estimate of the
+roll exciting moment).
 """
 
 from __future__ import annotations
@@ -33,8 +34,8 @@ MIRROR_SIGN = np.array([1.0, -1.0, 1.0, 1.0, -1.0, -1.0])
 MAX_HEADING_GAP_RAD = math.radians(45.0)
 DEFAULT_RANGE_THRESHOLD = 0.01  # energy fraction outside the database above which synthesis warns
 
-PROVISIONAL_OMEGA_RAD_S = np.round(np.arange(0.01, 8.0 + 1e-9, 0.01), 10)
-PROVISIONAL_HEADING_RAD = np.radians(np.arange(0.0, 180.0 + 1e-9, 5.0))
+CLOSED_FORM_OMEGA_RAD_S = np.round(np.arange(0.01, 8.0 + 1e-9, 0.01), 10)
+CLOSED_FORM_HEADING_RAD = np.radians(np.arange(0.0, 180.0 + 1e-9, 5.0))
 
 
 class FrequencyRangeWarning(UserWarning):
@@ -248,7 +249,7 @@ def check_frequency_range(
     return fraction
 
 
-# --------------------------------------------------------------------------------------------- provisional
+# --------------------------------------------------------------------------------------------- closed form
 
 
 def _sinc(u):
@@ -266,8 +267,8 @@ def _waterplane_factor(u):
     return np.where(small, series, exact)
 
 
-def provisional_transfer(omega, mu, vessel: Vessel) -> np.ndarray:
-    """PROVISIONAL closed-form transfer functions of a homogeneous box-like hull (until issue 5).
+def closed_form_transfer(omega, mu, vessel: Vessel) -> np.ndarray:
+    """Closed-form transfer functions of a homogeneous box-like hull (a rough estimate).
 
     With k = omega^2 / g, L, B, T the vessel's main dimensions, C_b = m_s / (rho L B T), the box breadth
     B_e = C_b B, kappa = exp(-k T) (Smith factor), A = 2 sin(k B_e / 2) exp(-k T), q = A^2 / (k B_e):
@@ -332,21 +333,15 @@ def provisional_transfer(omega, mu, vessel: Vessel) -> np.ndarray:
     return out
 
 
-def provisional_case_study_response(
-    vessel: Vessel | None = None, omega_rad_s=None, heading_rad=None
-) -> LinearResponse:
-    """PROVISIONAL: :func:`provisional_transfer` tabulated for the case-study ship (or ``vessel``).
+def closed_form_response(vessel: Vessel, omega_rad_s=None, heading_rad=None) -> LinearResponse:
+    """:func:`closed_form_transfer` of ``vessel`` tabulated (a rough estimate, for a vessel without a
+    hydrodynamic database).
 
     Default grid: omega 0.01 .. 8 rad/s every 0.01 rad/s, mu 0 .. 180 deg every 5 deg (symmetric hull).
-    To be replaced by the BEM database of issue 5.
     """
-    if vessel is None:
-        from hooksim_core.io.toml import case_study_vessel
-
-        vessel = case_study_vessel()
-    w = PROVISIONAL_OMEGA_RAD_S if omega_rad_s is None else np.asarray(omega_rad_s, dtype=np.float64)
-    h = PROVISIONAL_HEADING_RAD if heading_rad is None else np.asarray(heading_rad, dtype=np.float64)
-    transfer = provisional_transfer(w[:, None], h[None, :], vessel)
+    w = CLOSED_FORM_OMEGA_RAD_S if omega_rad_s is None else np.asarray(omega_rad_s, dtype=np.float64)
+    h = CLOSED_FORM_HEADING_RAD if heading_rad is None else np.asarray(heading_rad, dtype=np.float64)
+    transfer = closed_form_transfer(w[:, None], h[None, :], vessel)
     if abs(h[-1] - math.pi) < 1e-9 and abs(h[0]) < 1e-9:  # exact zeros where symmetry demands them
         for c in np.flatnonzero(MIRROR_SIGN < 0.0):
             transfer[c][:, [0, -1]] = 0.0
@@ -354,5 +349,5 @@ def provisional_case_study_response(
         w,
         h,
         transfer,
-        source=f"PROVISIONAL closed-form box-hull response of {vessel.name} (to be replaced by issue 5)",
+        source=f"closed-form box-hull estimate for {vessel.name} (no hydrodynamic database)",
     )

@@ -7,12 +7,13 @@ yaw over the ``heading_window_s`` of pose stamps ending at the estimate's stamp,
 latched: RELIABLE, TRANSIENT_LOCAL, depth 1) on every estimate and every ``publish_period_s`` (wall clock),
 and ``/diagnostics``.  The decision is ``hooksim_core.onboard.advisor.advise``.
 
-Capability tables: ``table_file`` (default: the case study's table shipped in ``hooksim_ros/data``, computed
-with ``hooksim capability``, see ``hooksim_ros/data/README.md``) is used for the lift configuration written
+Capability tables: ``table_file`` (default: the case study's table shipped in ``hooksim_core/data``, computed
+with ``hooksim capability``, see ``hooksim_core/data/README.md``) is used for the lift configuration written
 in it (any lift, if it names none).
 When ``lift/config`` names a configuration without a table, or ``table_file`` is empty, a table is computed
-in the background by ``table_function`` ("module:function", called as ``function(vessel, lift)`` or with
-``progress=callback(fraction)`` if it takes one, returning a CapabilityTable), in a child process
+in the background by ``table_function`` ("module:function", called as ``function(vessel, lift)`` with those
+of ``progress=callback(fraction)``, ``response=`` and ``hull=`` (the vessel's linear response and hull) it
+takes, returning a CapabilityTable), in a child process
 (``hooksim_ros.nodes.table_worker``: compiled kernels would hold the GIL); meanwhile, and when that function
 does not exist, the advice is UNKNOWN and its reason says why.
 """
@@ -29,7 +30,6 @@ import tempfile
 import threading
 import time
 from dataclasses import dataclass
-from importlib import resources
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
@@ -38,6 +38,7 @@ from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from hooksim_core import case_study
 from hooksim_core.analyses.capability_table import read_capability_table
 from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.model.description import LiftConfig
@@ -71,14 +72,8 @@ from hooksim_ros.common import (
 )
 from hooksim_ros.conversions import advice_msg, earth_sea_state, lift_config, pose_yaw
 
-CASE_STUDY_TABLE = "case_study_capability.json"
 POSE_WAIT_S = 2.0  # how long an estimate's advice waits for the poses of its heading window [s, wall]
 DEFAULT_TABLE_FUNCTION = "hooksim_core.analyses.studies:capability_table"
-
-
-def case_study_table_path() -> str:
-    """The case study's capability table shipped with hooksim_ros (hooksim_ros/data/README.md)."""
-    return str(resources.files("hooksim_ros") / "data" / CASE_STUDY_TABLE)
 
 
 @dataclass
@@ -117,7 +112,7 @@ class CapabilityAdvisor(Node):
         table_file = declare(
             self,
             "table_file",
-            case_study_table_path(),
+            str(case_study.capability_table_path()),
             "capability table (hooksim-capability/1); '' = compute one for the current lift at start-up "
             "(default: the case study's)",
             read_only=True,
@@ -126,7 +121,8 @@ class CapabilityAdvisor(Node):
             self,
             "table_function",
             DEFAULT_TABLE_FUNCTION,
-            "'module:function' that computes a table for a lift without one: f(vessel, lift[, progress])",
+            "'module:function' that computes a table for a lift without one: "
+            "f(vessel, lift[, progress, response, hull])",
             read_only=True,
         )
         self.vessel_file = declare(
@@ -267,9 +263,7 @@ class CapabilityAdvisor(Node):
         return None
 
     def _base_config(self) -> LiftConfig:
-        from hooksim_core.io.toml import load_lift
-
-        return LiftConfig.of(load_lift(self.lift_file or None))
+        return LiftConfig.of(case_study.load_lift(self.lift_file or None))
 
     def _start_job(self, config: LiftConfig) -> None:
         job = TableJob(config, f"computed by {self.table_function}", started_s=time.monotonic())

@@ -41,8 +41,9 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu
 
+from hooksim_core.case_study import VesselData, load_descriptions
 from hooksim_core.errors import HooksimError, InputError
-from hooksim_core.io.toml import check_lift_fits_vessel, load_lift, load_vessel
+from hooksim_core.io.toml import check_lift_fits_vessel
 from hooksim_core.model.description import Lift, LiftConfig
 from hooksim_core.onboard.live import LiveSimulation, Sample, load_world, ship_kinematics
 from hooksim_core.onboard.sea_state_source import load_scenario
@@ -94,9 +95,8 @@ class Simulator(Node):
         lift_file = declare(
             self, "lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True
         )
-        self.vessel = load_vessel(vessel_file or None)
-        self.base_lift = load_lift(lift_file or None)
-        check_lift_fits_vessel(self.base_lift, self.vessel, lift_file or None, vessel_file or None)
+        data, self.base_lift = load_descriptions(vessel_file or None, lift_file or None)
+        self.vessel = data.vessel
         lift = self.base_lift
         declare(
             self,
@@ -239,6 +239,7 @@ class Simulator(Node):
             lift=self._lift({}),
             sea=self._sea({}),
             ship_yaw_rad=math.radians(self.get_parameter("ship_yaw_deg").value),
+            response=data.linear_response(),
             seed=seed,
             output_period_s=self.output_period_s,
             blend_time_s=self.get_parameter("blend_time_s").value,
@@ -246,7 +247,7 @@ class Simulator(Node):
             swing_limit_rad=math.radians(swing_limit),
             # Faster than real time: synthesise the inputs of up to 1 s (simulated) of chunks together.
             lookahead=max(1, round(min(1.0, 0.01 * self.time_scale) * rate)),
-            model_kwargs=self._lever_kwargs(lever, vessel_file),
+            model_kwargs=self._lever_kwargs(lever, data),
         )
         self.next_scenario_s = math.inf
         if self.scenario is not None:
@@ -303,21 +304,20 @@ class Simulator(Node):
 
     # ------------------------------------------------------------------------------------ parameters
 
-    def _lever_kwargs(self, lever: str, vessel_file: str) -> dict:
-        """build_model arguments for the righting lever (the choice of ``hooksim capability --lever``)."""
+    def _lever_kwargs(self, lever: str, data: VesselData) -> dict:
+        """build_model arguments for the righting lever (the choice of ``hooksim simulate --lever``)."""
         if lever not in ("waves", "calm"):
             raise InputError(f"parameter lever must be 'waves' or 'calm', got {lever!r}")
         if lever == "calm":
             return {}
         from hooksim_core.hydro.lever_cache import cached_lever_table
-        from hooksim_core.io.toml import load_vessel_hull
 
-        try:
-            hull = load_vessel_hull(vessel_file or None)
-        except InputError as exc:
-            if "no [hull] table" not in str(exc):
-                raise
-            self.get_logger().warn(f"{exc}: the righting lever is the calm-water GZ curve")
+        hull = data.hull()
+        if hull is None:
+            self.get_logger().warn(
+                f"{self.vessel.name}: the vessel file has no [hull] table: the righting lever is the "
+                "calm-water GZ curve"
+            )
             return {}
         return cached_lever_table(hull, self.vessel).model_kwargs()
 

@@ -4,9 +4,11 @@
 
 Loads the vessel and the base lift (``''`` = the case study), applies the lift configuration
 (``{"crane_tip_ship_m": [x, y, z], "rope_length_m": l, "load_mass_kg": m}``), calls
-``FUNCTION(vessel, lift)`` (with ``progress=callback(fraction)`` when it takes one), which must return a
-``CapabilityTable``, and writes it to OUT.json (hooksim-capability/1).  Prints ``progress <fraction>`` lines
-while it runs, then ``done``, or ``error <message>`` (exit code 1).
+``FUNCTION(vessel, lift)``, which must return a ``CapabilityTable``, and writes it to OUT.json
+(hooksim-capability/1).  Of the keyword arguments ``progress=callback(fraction)``, ``response=`` (the
+vessel's ``LinearResponse``) and ``hull=`` (its ``Hull``, or None; both from
+``hooksim_core.case_study.VesselData``: the case study's, or a vessel file's), FUNCTION gets those it takes.
+Prints ``progress <fraction>`` lines while it runs, then ``done``, or ``error <message>`` (exit code 1).
 
 A process, not a thread of the advisor: the analyses' compiled kernels hold Python's GIL for long stretches,
 which would stall the advisor's executor (and its advice) for the whole computation.
@@ -24,13 +26,12 @@ from hooksim_core.model.description import LiftConfig
 
 def compute(spec: str, vessel_file: str, lift_file: str, config: LiftConfig, out: str) -> None:
     from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
+    from hooksim_core.case_study import load_descriptions
     from hooksim_core.errors import InputError
-    from hooksim_core.io.toml import load_lift, load_vessel
 
     module_name, _, attr = spec.partition(":")
     function = getattr(importlib.import_module(module_name), attr)
-    vessel = load_vessel(vessel_file or None)
-    base = load_lift(lift_file or None)
+    data, base = load_descriptions(vessel_file or None, lift_file or None)
     name = (
         f"{base.name} (tip {list(config.crane_tip_ship_m)} m, rope {config.rope_length_m} m, "
         f"load {config.load_mass_kg} kg)"
@@ -41,10 +42,17 @@ def compute(spec: str, vessel_file: str, lift_file: str, config: LiftConfig, out
         print(f"progress {min(max(float(fraction), 0.0), 1.0):.4f}", flush=True)
 
     try:
-        takes_progress = "progress" in inspect.signature(function).parameters
+        takes = set(inspect.signature(function).parameters)
     except (TypeError, ValueError):
-        takes_progress = False
-    table = function(vessel, lift, progress=progress) if takes_progress else function(vessel, lift)
+        takes = set()
+    arguments: dict[str, object] = {}
+    if "progress" in takes:
+        arguments["progress"] = progress
+    if "response" in takes:
+        arguments["response"] = data.linear_response()
+    if "hull" in takes:
+        arguments["hull"] = data.hull()
+    table = function(data.vessel, lift, **arguments)
     if not isinstance(table, CapabilityTable):
         raise InputError(f"{spec} returned {type(table).__name__}, not a CapabilityTable")
     write_capability_table(table, out)
