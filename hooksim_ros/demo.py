@@ -99,7 +99,9 @@ class Timeline:
         """Simulated time of a stamp; NaN for a stamp from before the simulator's clock ran (0)."""
         return stamp_s - self.epoch_s if stamp_s >= self.epoch_s - 1.0 else math.nan
 
-    def on_advice(self, stamp_s: float, status: int, name: str, reason: str, hs_m: float, utilisation: float):
+    def on_advice(
+        self, stamp_s: float, status: int, name: str, reason: str, hs_m: float, utilisation: float
+    ) -> str | None:
         """Record an advice; the line to print (a status change, or progress), else None."""
         self.advice_count += 1
         t = self.sim_time(stamp_s)
@@ -200,13 +202,16 @@ def run_demo(
     advice = node.create_subscription(CapabilityAdvice, ADVISOR_TOPIC, on_advice, LATCHED_QOS)
     clock = None  # subscribed once the advisor is matched: the simulator holds its clock until then
 
+    def on_clock(msg: Clock) -> None:
+        timeline.on_clock(stamp_to_s(msg.clock))
+
     def watch_clock() -> None:
         nonlocal clock
         if clock is None and advice.get_publisher_count() > 0:
             clock = node.create_subscription(
                 Clock,
                 "/clock",
-                lambda msg: timeline.on_clock(stamp_to_s(msg.clock)),
+                on_clock,
                 QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
             )
 

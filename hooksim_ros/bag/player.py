@@ -238,7 +238,7 @@ def replay(
     stop = stop_event or threading.Event()
     context = Context()
     node = None
-    previous: dict[int, Any] = {}
+    previous: dict[signal.Signals, Any] = {}
     counts: dict[str, int] = {}
     loops = 0
     first_wall = last_wall = None

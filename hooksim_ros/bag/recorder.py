@@ -170,7 +170,7 @@ class RecorderNode(Node):
             self._clock_sub = self.create_subscription(
                 Clock,
                 CLOCK_TOPIC,
-                self._on_clock,
+                self._on_clock,  # type: ignore[arg-type]  # two arguments: rclpy adds the MessageInfo
                 QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT),
             )
         self.create_timer(discovery_period_s, self.discover)
@@ -242,7 +242,11 @@ class RecorderNode(Node):
             self._take_all()
 
         subscription = self.create_subscription(
-            msg_class, topic, on_message, subscription_qos(offered, self._depth), raw=True
+            msg_class,
+            topic,
+            on_message,  # type: ignore[arg-type]  # two arguments: rclpy adds the MessageInfo
+            subscription_qos(offered, self._depth),
+            raw=True,
         )
         self._recorded[topic] = subscription
         self._sources.append((subscription, channel_id, stamped, is_clock))
@@ -383,7 +387,7 @@ def record(
         raise RecorderError(f"duration must be > 0 s, got {duration_s}")
     say = log or (lambda line: print(line, flush=True))
     stop = stop_event or threading.Event()
-    previous: dict[int, Any] = {}
+    previous: dict[signal.Signals, Any] = {}
     if handle_signals and threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGINT, signal.SIGTERM):
             previous[sig] = signal.signal(sig, lambda *_: stop.set())

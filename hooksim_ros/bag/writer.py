@@ -160,7 +160,12 @@ class BagWriter:
             self._sink = _UnbufferedSink(self.path)
         except OSError as exc:
             raise BagError(f"cannot write {self.path}: {exc.strerror}") from None
-        self._writer = Writer(self._sink, chunk_size=chunk_size, compression=kinds[compression])
+        # The Writer only writes, tells and flushes: any file-like sink does, but its hint names file types.
+        self._writer = Writer(
+            self._sink,  # type: ignore[arg-type]
+            chunk_size=chunk_size,
+            compression=kinds[compression],
+        )
         self._writer.start(profile="ros2", library=library_string())
         self._schema_ids: dict[tuple[str, str, bytes], int] = {}
         self._channel_by_topic: dict[str, int] = {}
