@@ -212,10 +212,11 @@ class Suite:
                     child.process.wait(timeout=max(deadline - time.monotonic(), 0.01))
                 except subprocess.TimeoutExpired:
                     pass
+        codes: dict[str, int] = {}
         for child in self.children:
-            child.returncode = child.process.wait()
+            child.returncode = codes[child.name] = child.process.wait()
             child.pump.join(timeout=2.0)
-        return {c.name: c.returncode for c in self.children}
+        return codes
 
 
 def exit_code(codes: Mapping[str, int]) -> int:
