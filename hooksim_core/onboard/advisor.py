@@ -33,8 +33,10 @@ import dataclasses
 import math
 import re
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.errors import InputError
@@ -180,7 +182,7 @@ def prepare_table(table: CapabilityTable) -> PreparedTable:
             else:
                 limits[index] = float(match.group(2))
 
-    def like(values: np.ndarray) -> CapabilityTable:
+    def like(values: npt.NDArray[np.float64]) -> CapabilityTable:
         return CapabilityTable(
             criteria=table.criteria,
             peak_period_s=table.peak_period_s,
@@ -194,15 +196,16 @@ def prepare_table(table: CapabilityTable) -> PreparedTable:
 
 
 def _interpolate(
-    prepared: PreparedTable, tp_s: float, angles_rad: np.ndarray
-) -> tuple[np.ndarray, np.ndarray] | None:
+    prepared: PreparedTable, tp_s: float, angles_rad: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]] | None:
     """(limits, flagged), both (n_criteria, n): the filled table's limits at (tp_s, angles) and whether a
     "limit below" cell carries weight there.  None outside the table's periods."""
     periods = prepared.table.peak_period_s
     if not (math.isfinite(tp_s) and periods[0] <= tp_s <= periods[-1]):
         return None
 
-    def at_period(values: np.ndarray) -> np.ndarray:  # (n_criteria, n_T, n_mu) -> (n_criteria, n_mu)
+    def at_period(values: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """(n_criteria, n_T, n_mu) -> (n_criteria, n_mu) at tp_s."""
         if len(periods) == 1:
             return values[:, 0, :]
         i = min(max(int(np.searchsorted(periods, tp_s, side="right")) - 1, 0), len(periods) - 2)
@@ -230,7 +233,9 @@ def _interpolate(
     return limits, flagged
 
 
-def limits_over_angles(prepared: PreparedTable, tp_s: float, angles_rad: np.ndarray) -> np.ndarray | None:
+def limits_over_angles(
+    prepared: PreparedTable, tp_s: float, angles_rad: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64] | None:
     """Limiting Hs [m] per criterion at period ``tp_s`` for many encounter angles, shape (n_criteria, n).
 
     Same interpolation as ``CapabilityTable.hs_limits`` (linear in Tp, linear and periodic in mu), on the
@@ -320,7 +325,7 @@ def advise(
     if estimate is None:
         return Advice(UNKNOWN, "not GO: no sea-state estimate received yet", criteria=criteria)
     hs, tp = estimate.hs_m, estimate.tp_s
-    base = {"hs_m": hs, "tp_s": tp, "criteria": criteria}
+    base: dict[str, Any] = {"hs_m": hs, "tp_s": tp, "criteria": criteria}  # the Advice fields known so far
     values = (hs, tp, estimate.direction_from_rad, estimate.stamp_s)
     if not all(isinstance(v, int | float) and math.isfinite(v) for v in values):
         return Advice(
