@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 from scipy import signal
 
 from hooksim_core.errors import InputError
@@ -76,12 +77,12 @@ class SeawayWarning(UserWarning):
     """A discretisation leaves a noticeable part of the sea state's energy out."""
 
 
-def wave_number(omega) -> np.ndarray:
+def wave_number(omega: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Deep-water wave number k = omega^2 / g [rad/m] of frequencies omega [rad/s]."""
     return np.asarray(omega, dtype=np.float64) ** 2 / GRAVITY_M_S2
 
 
-def _finite(name: str, value, unit: str) -> float:
+def _finite(name: str, value: float, unit: str) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -250,7 +251,7 @@ class SeaState:
             return self.spectrum.moment(0)
         return self.hs_m**2 / 16.0
 
-    def density(self, omega) -> np.ndarray:
+    def density(self, omega: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """S(omega) [m^2 s/rad] of the frequency spectrum (integrated over direction)."""
         if isinstance(self.spectrum, SpectrumTable):
             return self.spectrum.density(omega)
@@ -268,7 +269,7 @@ class SeaState:
 
 
 @lru_cache(maxsize=256)
-def _dimensionless_cdf(gamma: float) -> tuple[np.ndarray, np.ndarray]:
+def _dimensionless_cdf(gamma: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """nu = omega / omega_p and F(nu) = m0(< nu) / m0 of the normalised JONSWAP spectrum."""
     nu = np.geomspace(0.3, 200.0, 40001)
     s = jonswap_normalisation(gamma) * _shape(nu, gamma)
@@ -296,7 +297,7 @@ def _check_spreading(s: float, kind: str) -> float:
     return s
 
 
-def spreading_density(delta_rad, s: float, kind: str = "cos2s") -> np.ndarray:
+def spreading_density(delta_rad: npt.ArrayLike, s: float, kind: str = "cos2s") -> npt.NDArray[np.float64]:
     """Normalised directional spreading D(delta) [1/rad] around the mean direction (integral 1).
 
     - "cos2s" (Longuet-Higgins et al. 1963; the ``hooksim_msgs/SeaState`` form):
@@ -335,7 +336,7 @@ def spreading_density(delta_rad, s: float, kind: str = "cos2s") -> np.ndarray:
 
 
 @lru_cache(maxsize=128)
-def _spreading_cdf(s: float, kind: str) -> tuple[np.ndarray, np.ndarray]:
+def _spreading_cdf(s: float, kind: str) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Grid of delta [rad] and the CDF of D on it (piecewise linear, from 0 to exactly 1)."""
     support = math.pi if kind == "cos2s" else 0.5 * math.pi
     if s > 0.0:  # D ~ exp(-delta^2 / (2 sigma^2)) near the mean for large exponents
@@ -347,7 +348,9 @@ def _spreading_cdf(s: float, kind: str) -> tuple[np.ndarray, np.ndarray]:
     return delta, cum / cum[-1]
 
 
-def sample_directions(u, mean_rad: float, s: float | None, kind: str = "cos2s") -> np.ndarray:
+def sample_directions(
+    u: npt.ArrayLike, mean_rad: float, s: float | None, kind: str = "cos2s"
+) -> npt.NDArray[np.float64]:
     """Directions theta [rad] distributed as D(theta - mean), from uniform numbers u in [0, 1).
 
     Inverse transform of the CDF tabulated on 4001 directions (the density is discretised in direction,
@@ -362,7 +365,7 @@ def sample_directions(u, mean_rad: float, s: float | None, kind: str = "cos2s") 
 
 def directional_weights(
     n_directions: int, s: float | None, kind: str = "cos2s"
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The spreading discretised on ``n_directions`` equal cells of its support (for frequency-domain sums).
 
     Returns
@@ -401,10 +404,10 @@ class WaveComponents:
         Phases eps [rad]: zeta at the CG = sum a cos(eps - omega t).
     """
 
-    omega_rad_s: np.ndarray = field(repr=False)
-    direction_rad: np.ndarray = field(repr=False)
-    amplitude_m: np.ndarray = field(repr=False)
-    phase_rad: np.ndarray = field(repr=False)
+    omega_rad_s: npt.NDArray[np.float64] = field(repr=False)
+    direction_rad: npt.NDArray[np.float64] = field(repr=False)
+    amplitude_m: npt.NDArray[np.float64] = field(repr=False)
+    phase_rad: npt.NDArray[np.float64] = field(repr=False)
 
     def __post_init__(self) -> None:
         arrays = [np.atleast_1d(np.asarray(getattr(self, n), dtype=np.float64)) for n in _COMPONENT_FIELDS]
@@ -424,7 +427,7 @@ class WaveComponents:
         return len(self.omega_rad_s)
 
     @property
-    def complex_amplitude(self) -> np.ndarray:
+    def complex_amplitude(self) -> npt.NDArray[np.complex128]:
         """A = a e^{i eps} [m], the complex amplitude of the elevation at the CG."""
         return self.amplitude_m * np.exp(1j * self.phase_rad)
 
@@ -433,7 +436,9 @@ class WaveComponents:
         """Variance of the elevation, sum a^2 / 2 [m^2]."""
         return float(0.5 * np.sum(self.amplitude_m**2))
 
-    def elevation(self, x_m, y_m, t_s) -> np.ndarray:
+    def elevation(
+        self, x_m: npt.ArrayLike, y_m: npt.ArrayLike, t_s: npt.ArrayLike
+    ) -> npt.NDArray[np.float64]:
         """zeta(x, y, t) [m] by direct summation, at points (x, y) of the ship frame [m] and times t [s]
         (broadcast together)."""
         x, y, t = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (x_m, y_m, t_s)))
@@ -528,9 +533,9 @@ class TimeGrid:
     def nyquist_rad_s(self) -> float:
         return math.pi / self.sample_dt_s
 
-    def times_s(self) -> np.ndarray:
+    def times_s(self) -> npt.NDArray[np.float64]:
         """t_j = j dt/2 [s], shape (n_samples,)."""
-        return np.arange(self.n_samples) * self.sample_dt_s
+        return np.arange(self.n_samples, dtype=np.float64) * self.sample_dt_s
 
 
 @lru_cache(maxsize=256)
@@ -608,7 +613,7 @@ def batch_components(
     """
     _check_amplitudes(amplitudes)
     n_lo, n_hi = batch_band(sea_state, grid, tail)
-    omega = np.arange(n_lo, n_hi + 1) * grid.d_omega_rad_s
+    omega = np.arange(n_lo, n_hi + 1, dtype=np.float64) * grid.d_omega_rad_s
     base = np.sqrt(2.0 * sea_state.density(omega) * grid.d_omega_rad_s)
     return grid_components(sea_state, seed, realisation, n_lo, omega, base, amplitudes)
 
@@ -618,8 +623,8 @@ def grid_components(
     seed: int,
     realisation: int,
     n_lo: int,
-    omega_rad_s: np.ndarray,
-    base_amplitude_m: np.ndarray,
+    omega_rad_s: npt.NDArray[np.float64],
+    base_amplitude_m: npt.NDArray[np.float64],
     amplitudes: str = "deterministic",
 ) -> WaveComponents:
     """The random part of :func:`batch_components` for grid frequencies omega_n, n = n_lo, n_lo + 1, ...
@@ -688,14 +693,14 @@ def streaming_components(
 # --------------------------------------------------------------------------------------------- analysis
 
 
-def realised_hs(elevation_m) -> np.ndarray:
+def realised_hs(elevation_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Hs = 4 sqrt(m0) [m] of elevation records (last axis time), m0 = the variance about the mean."""
     return 4.0 * np.sqrt(np.var(np.asarray(elevation_m, dtype=np.float64), axis=-1))
 
 
 def realised_spectrum(
-    elevation_m, sample_dt_s: float, segment_s: float = DEFAULT_WELCH_SEGMENT_S
-) -> tuple[np.ndarray, np.ndarray]:
+    elevation_m: npt.ArrayLike, sample_dt_s: float, segment_s: float = DEFAULT_WELCH_SEGMENT_S
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """One-sided spectrum of elevation records by Welch's method (Hann window, half-overlapping segments).
 
     Parameters
@@ -719,7 +724,7 @@ def realised_spectrum(
     return 2.0 * math.pi * f, p / (2.0 * math.pi)
 
 
-def peak_period(omega_rad_s, density) -> np.ndarray:
+def peak_period(omega_rad_s: npt.ArrayLike, density: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Tp = 2 pi / omega_peak [s] of sampled spectra (last axis frequency), the peak refined by a parabola
     through the largest value and its two neighbours (uniform frequency spacing)."""
     w = np.asarray(omega_rad_s, dtype=np.float64)
