@@ -37,11 +37,13 @@ import dataclasses
 import json
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 from hooksim_core.model.description import Vessel
@@ -81,7 +83,7 @@ _FIELDS = (
 )
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
+def _readonly(a: npt.NDArray[Any]) -> npt.NDArray[Any]:
     a = np.array(a)
     a.setflags(write=False)
     return a
@@ -124,14 +126,14 @@ class HydroDatabase:
         Who computed it and how (tool, version, date, command, mesh, ...); JSON-serialisable.
     """
 
-    omega_rad_s: np.ndarray = field(repr=False)
-    heading_rad: np.ndarray = field(repr=False)
-    added_mass: np.ndarray = field(repr=False)
-    radiation_damping: np.ndarray = field(repr=False)
-    excitation: np.ndarray = field(repr=False)
-    hydrostatic_stiffness: np.ndarray = field(repr=False)
-    mass_matrix: np.ndarray = field(repr=False)
-    reference_point_m: np.ndarray = field(repr=False)
+    omega_rad_s: npt.NDArray[np.float64] = field(repr=False)
+    heading_rad: npt.NDArray[np.float64] = field(repr=False)
+    added_mass: npt.NDArray[np.float64] = field(repr=False)
+    radiation_damping: npt.NDArray[np.float64] = field(repr=False)
+    excitation: npt.NDArray[np.complex128] = field(repr=False)
+    hydrostatic_stiffness: npt.NDArray[np.float64] = field(repr=False)
+    mass_matrix: npt.NDArray[np.float64] = field(repr=False)
+    reference_point_m: npt.NDArray[np.float64] = field(repr=False)
     water_depth_m: float = math.inf
     rho: float = 1025.0
     g: float = 9.80665
@@ -141,7 +143,7 @@ class HydroDatabase:
     def __post_init__(self) -> None:
         src = str(self.provenance.get("source", "hydrodynamic database"))
 
-        def arr(name: str, shape: tuple[int, ...], dtype: type) -> np.ndarray:
+        def arr(name: str, shape: tuple[int, ...], dtype: type) -> npt.NDArray[Any]:
             value = np.asarray(getattr(self, name))
             if value.shape != shape:
                 raise InputError(f"{src}: {name} has shape {value.shape}, expected {shape}")
@@ -210,8 +212,8 @@ class HydroDatabase:
 
 
 def wavenumber(
-    omega_rad_s: np.ndarray | float, water_depth_m: float = math.inf, g: float = 9.80665
-) -> np.ndarray:
+    omega_rad_s: npt.NDArray[np.float64] | float, water_depth_m: float = math.inf, g: float = 9.80665
+) -> npt.NDArray[np.float64]:
     """Wave number k from the dispersion relation w^2 = g k tanh(k h) [rad/m] (deep water: w^2 / g)."""
     omega = np.asarray(omega_rad_s, dtype=float)
     k = omega**2 / g
@@ -230,19 +232,19 @@ def wavenumber(
     return k
 
 
-def normalise_heading(heading_rad: np.ndarray | float) -> np.ndarray:
+def normalise_heading(heading_rad: npt.NDArray[np.float64] | float) -> npt.NDArray[np.float64]:
     """Headings wrapped into [0, 2 pi) [rad] (values within 1e-9 rad of 2 pi become 0)."""
     mu = np.mod(np.asarray(heading_rad, dtype=float), 2.0 * math.pi)
     return np.where(mu > 2.0 * math.pi - 1e-9, 0.0, mu)
 
 
-def _skew(r: np.ndarray) -> np.ndarray:
+def _skew(r: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """[r]x, the matrix of the cross product r x (.)."""
     x, y, z = r
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
-def rigid_body_transform(offset_m: np.ndarray) -> np.ndarray:
+def rigid_body_transform(offset_m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """T with q_N = T q_O for the rigid-body motions of two points, N = O + offset [6 x 6].
 
     Small motions (u, theta) of point O move N by u + theta x offset; the rotations are the same.  Forces
@@ -253,7 +255,7 @@ def rigid_body_transform(offset_m: np.ndarray) -> np.ndarray:
     return t
 
 
-def shift_reference_point(db: HydroDatabase, point_m: np.ndarray | None = None) -> HydroDatabase:
+def shift_reference_point(db: HydroDatabase, point_m: npt.NDArray[np.float64] | None = None) -> HydroDatabase:
     """The same database referred to another point (ship frame, default the CG) [m].
 
     A, B, C and M transform as T^-T K T^-1 and the excitation as T^-T X (moments about the new point) with
@@ -268,7 +270,7 @@ def shift_reference_point(db: HydroDatabase, point_m: np.ndarray | None = None) 
     t_inv = np.linalg.inv(rigid_body_transform(offset))
     force = t_inv.T  # F_N = T^-T F_O
 
-    def matrices(k: np.ndarray) -> np.ndarray:
+    def matrices(k: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         return force @ k @ t_inv
 
     k = wavenumber(db.omega_rad_s, db.water_depth_m, db.g)
@@ -291,10 +293,10 @@ def shift_reference_point(db: HydroDatabase, point_m: np.ndarray | None = None) 
 
 def rigid_body_mass_matrix(
     mass_kg: float,
-    radii_of_gyration_m: tuple[float, float, float] | np.ndarray,
+    radii_of_gyration_m: tuple[float, float, float] | npt.NDArray[np.float64],
     product_inertia_xy_kgm2: float = 0.0,
     product_inertia_xz_kgm2: float = 0.0,
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """Dry mass matrix about the CG [kg, kg m^2]: diag(m, m, m) and the inertia tensor.
 
     The tensor is [[I_xx, -I_xy, -I_xz], [-I_xy, I_yy, 0], [-I_xz, 0, I_zz]] with I = m r^2 on the diagonal
@@ -319,7 +321,8 @@ def save_database(db: HydroDatabase, path: str | os.PathLike[str]) -> Path:
     path = Path(path)
     if path.suffix != ".npz":
         path = path.with_name(path.name + ".npz")
-    arrays = {name: np.asarray(getattr(db, name)) for name in _FIELDS}
+    # Any: numpy's stub reads **arrays as if a key could be its allow_pickle flag
+    arrays: dict[str, Any] = {name: np.asarray(getattr(db, name)) for name in _FIELDS}
     arrays["format"] = np.array(FORMAT)
     arrays["provenance"] = np.array(json.dumps(db.provenance, allow_nan=False, sort_keys=True))
     with open(path, "wb") as handle:
@@ -391,7 +394,7 @@ def is_port_starboard_symmetric(db: HydroDatabase, tol: float = SYMMETRY_TOL) ->
     return True
 
 
-def full_circle(db: HydroDatabase) -> tuple[np.ndarray, np.ndarray]:
+def full_circle(db: HydroDatabase) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """Headings and excitation around the whole circle, mirrored where only 0-180 deg is given.
 
     Returns
@@ -431,7 +434,7 @@ def full_circle(db: HydroDatabase) -> tuple[np.ndarray, np.ndarray]:
     return heading, excitation
 
 
-def _check_omega(db: HydroDatabase, omega: np.ndarray) -> None:
+def _check_omega(db: HydroDatabase, omega: npt.NDArray[np.float64]) -> None:
     lo, hi = db.omega_rad_s[0], db.omega_rad_s[-1]
     tol = 1e-9 * hi
     if np.any(omega < lo - tol) or np.any(omega > hi + tol) or not np.all(np.isfinite(omega)):
@@ -441,7 +444,9 @@ def _check_omega(db: HydroDatabase, omega: np.ndarray) -> None:
         )
 
 
-def _frequency_spline(db: HydroDatabase, values: np.ndarray):  # noqa: ANN202 - a callable of omega
+def _frequency_spline(
+    db: HydroDatabase, values: npt.NDArray[Any]
+) -> Callable[[npt.ArrayLike], npt.NDArray[Any]]:
     """Interpolant in frequency along axis 0: a not-a-knot cubic spline (linear below 4 frequencies)."""
     from scipy.interpolate import CubicSpline, interp1d
 
@@ -452,7 +457,9 @@ def _frequency_spline(db: HydroDatabase, values: np.ndarray):  # noqa: ANN202 - 
     return lambda omega: np.repeat(values, np.size(omega), axis=0)
 
 
-def interpolate_radiation(db: HydroDatabase, omega_rad_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def interpolate_radiation(
+    db: HydroDatabase, omega_rad_s: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """A(w) and B(w) at the given frequencies (cubic spline in w; no extrapolation), each (n, 6, 6)."""
     omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     _check_omega(db, omega)
@@ -460,7 +467,9 @@ def interpolate_radiation(db: HydroDatabase, omega_rad_s: np.ndarray) -> tuple[n
     return _frequency_spline(db, db.added_mass)(omega), _frequency_spline(db, db.radiation_damping)(omega)
 
 
-def interpolate_excitation(db: HydroDatabase, omega_rad_s: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
+def interpolate_excitation(
+    db: HydroDatabase, omega_rad_s: npt.NDArray[np.float64], heading_rad: npt.NDArray[np.float64]
+) -> npt.NDArray[np.complex128]:
     """X(w, mu) at the given frequencies and headings, shape (n_w, n_mu, 6) [N/m, N m/m].
 
     Cubic spline in frequency (no extrapolation) and a periodic cubic spline in heading over the full
@@ -491,8 +500,10 @@ def interpolate_excitation(db: HydroDatabase, omega_rad_s: np.ndarray, heading_r
 
 
 def equivalent_roll_damping(
-    vessel: Vessel, omega_rad_s: np.ndarray, roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD
-) -> np.ndarray:
+    vessel: Vessel,
+    omega_rad_s: npt.NDArray[np.float64],
+    roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
+) -> npt.NDArray[np.float64]:
     """Linear equivalent of the viscous roll damping d_L phi' + d_Q phi' |phi'| (Eq. 19) [N m s].
 
     Harmonic (energy-equivalent) linearisation at roll amplitude phi_a and frequency w:
@@ -523,14 +534,14 @@ class FrequencyResponse:
         The roll amplitude at which d_Q was linearised [rad].
     """
 
-    omega_rad_s: np.ndarray
-    heading_rad: np.ndarray
-    motion: np.ndarray
-    roll_exciting_moment: np.ndarray
+    omega_rad_s: npt.NDArray[np.float64]
+    heading_rad: npt.NDArray[np.float64]
+    motion: npt.NDArray[np.complex128]
+    roll_exciting_moment: npt.NDArray[np.complex128]
     roll_amplitude_rad: float
 
 
-def refined_omega(db: HydroDatabase, factor: int = 4) -> np.ndarray:
+def refined_omega(db: HydroDatabase, factor: int = 4) -> npt.NDArray[np.float64]:
     """The database's frequencies with ``factor - 1`` evenly spaced frequencies inserted in each interval."""
     w = db.omega_rad_s
     if w.size == 1 or factor <= 1:
@@ -543,8 +554,8 @@ def refined_omega(db: HydroDatabase, factor: int = 4) -> np.ndarray:
 def frequency_response(
     db: HydroDatabase,
     vessel: Vessel,
-    omega_rad_s: np.ndarray | None = None,
-    heading_rad: np.ndarray | None = None,
+    omega_rad_s: npt.NDArray[np.float64] | None = None,
+    heading_rad: npt.NDArray[np.float64] | None = None,
     *,
     roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
 ) -> FrequencyResponse:
@@ -575,7 +586,8 @@ def frequency_response(
     b_total[:, ROLL, ROLL] += equivalent_roll_damping(vessel, omega, roll_amplitude_rad)
     w = omega[:, None, None]
     impedance = -(w**2) * (db.mass_matrix[None] + a) - 1j * w * b_total + db.hydrostatic_stiffness[None]
-    motion = np.linalg.solve(impedance[:, None], x[..., None])[..., 0]  # (n_w, n_mu, 6)
+    # (n_w, n_mu, 6), complex128 (numpy's stub says complex of any precision)
+    motion = cast(npt.NDArray[np.complex128], np.linalg.solve(impedance[:, None], x[..., None])[..., 0])
     coupling = -(omega[:, None] ** 2) * a[:, ROLL, :] - 1j * omega[:, None] * b[:, ROLL, :]
     coupling[:, ROLL] = 0.0
     n_e = x[:, :, ROLL] - np.einsum("wj,wmj->wm", coupling, motion)
@@ -592,7 +604,7 @@ def frequency_response(
 LINEAR_CHANNEL_DOFS = (SURGE, SWAY, HEAVE, PITCH, YAW)
 
 
-def linear_transfer(response: FrequencyResponse) -> np.ndarray:
+def linear_transfer(response: FrequencyResponse) -> npt.NDArray[np.complex128]:
     """The (6, n_w, n_mu) transfer array of ``LinearResponse`` from a :class:`FrequencyResponse`.
 
     Rows: surge, sway, heave [m/m], pitch, yaw [rad/m] at the CG, then n_e,sy [N m/m].
@@ -604,8 +616,8 @@ def linear_transfer(response: FrequencyResponse) -> np.ndarray:
 def linear_response(
     db: HydroDatabase,
     vessel: Vessel,
-    omega_rad_s: np.ndarray | None = None,
-    heading_rad: np.ndarray | None = None,
+    omega_rad_s: npt.NDArray[np.float64] | None = None,
+    heading_rad: npt.NDArray[np.float64] | None = None,
     *,
     roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
 ) -> LinearResponse:

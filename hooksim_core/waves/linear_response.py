@@ -20,6 +20,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 from hooksim_core.errors import InputError
@@ -69,12 +70,12 @@ class LinearResponse:
     between them; a grid fine enough for the phase (referred to the CG it turns slowly) avoids that.
     """
 
-    omega_rad_s: np.ndarray = field(repr=False)
-    heading_rad: np.ndarray = field(repr=False)
-    transfer: np.ndarray = field(repr=False)
+    omega_rad_s: npt.NDArray[np.float64] = field(repr=False)
+    heading_rad: npt.NDArray[np.float64] = field(repr=False)
+    transfer: npt.NDArray[np.complex128] = field(repr=False)
     source: str = ""
-    _heading_ext: np.ndarray = field(init=False, repr=False, compare=False)
-    _transfer_ext: np.ndarray = field(init=False, repr=False, compare=False)
+    _heading_ext: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
+    _transfer_ext: npt.NDArray[np.complex128] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         w = np.array(self.omega_rad_s, dtype=np.float64)
@@ -144,7 +145,7 @@ class LinearResponse:
     def omega_range_rad_s(self) -> tuple[float, float]:
         return float(self.omega_rad_s[0]), float(self.omega_rad_s[-1])
 
-    def evaluate(self, omega, mu) -> np.ndarray:
+    def evaluate(self, omega: npt.ArrayLike, mu: npt.ArrayLike) -> npt.NDArray[np.complex128]:
         """H(omega, mu) for every channel, interpolated (class docstring).
 
         Parameters
@@ -167,12 +168,12 @@ class LinearResponse:
         return out.reshape((N_RESPONSE,) + w.shape)
 
     @property
-    def tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def tables(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
         """(omega (n_w,), headings extended to one full period (n_ext,), transfer (6, n_w, n_ext)): the
         arrays :func:`interpolate_point` takes (for compiled callers)."""
         return self.omega_rad_s, self._heading_ext, self._transfer_ext
 
-    def energy_fraction_outside(self, omega, density) -> float:
+    def energy_fraction_outside(self, omega: npt.ArrayLike, density: npt.ArrayLike) -> float:
         """Fraction [-] of a spectrum's m0 at frequencies outside [omega_rad_s[0], omega_rad_s[-1]].
 
         Parameters
@@ -194,7 +195,15 @@ class LinearResponse:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def interpolate_point(grid_w, grid_h, table, w, mu, out, col):
+def interpolate_point(
+    grid_w: npt.NDArray[np.float64],
+    grid_h: npt.NDArray[np.float64],
+    table: npt.NDArray[np.complex128],
+    w: float,
+    mu: float,
+    out: npt.NDArray[np.complex128],
+    col: int,
+) -> None:
     """out[:, col] = H(w, mu): bilinear in (omega, mu) of real and imaginary parts, mu periodic, zero outside
     the frequency range.  ``grid_h`` spans one full period (last = first + 2 pi) and ``table`` holds its
     columns (:attr:`LinearResponse.tables`).  The one implementation behind :meth:`LinearResponse.evaluate`
@@ -220,15 +229,22 @@ def interpolate_point(grid_w, grid_h, table, w, mu, out, col):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _interpolate_many(grid_w, grid_h, table, w, mu, out):
+def _interpolate_many(
+    grid_w: npt.NDArray[np.float64],
+    grid_h: npt.NDArray[np.float64],
+    table: npt.NDArray[np.complex128],
+    w: npt.NDArray[np.float64],
+    mu: npt.NDArray[np.float64],
+    out: npt.NDArray[np.complex128],
+) -> None:
     for k in range(w.shape[0]):
         interpolate_point(grid_w, grid_h, table, w[k], mu[k], out, k)
 
 
 def check_frequency_range(
     response: LinearResponse,
-    omega,
-    density,
+    omega: npt.ArrayLike,
+    density: npt.ArrayLike,
     threshold: float = DEFAULT_RANGE_THRESHOLD,
     what: str = "the sea state",
 ) -> float:
@@ -252,12 +268,12 @@ def check_frequency_range(
 # --------------------------------------------------------------------------------------------- closed form
 
 
-def _sinc(u):
+def _sinc(u: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """sin(u) / u (1 at 0)."""
     return np.sinc(np.asarray(u) / math.pi)
 
 
-def _waterplane_factor(u):
+def _waterplane_factor(u: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """3 (sin u - u cos u) / u^3 = 3 j1(u) / u (1 at 0): the y- (or x-) weighted average of e^{i 2 u y/B}."""
     u = np.asarray(u, dtype=np.float64)
     small = np.abs(u) < 1e-2
@@ -267,7 +283,9 @@ def _waterplane_factor(u):
     return np.where(small, series, exact)
 
 
-def closed_form_transfer(omega, mu, vessel: Vessel) -> np.ndarray:
+def closed_form_transfer(
+    omega: npt.ArrayLike, mu: npt.ArrayLike, vessel: Vessel
+) -> npt.NDArray[np.complex128]:
     """Closed-form transfer functions of a homogeneous box-like hull (a rough estimate).
 
     With k = omega^2 / g, L, B, T the vessel's main dimensions, C_b = m_s / (rho L B T), the box breadth
@@ -333,7 +351,9 @@ def closed_form_transfer(omega, mu, vessel: Vessel) -> np.ndarray:
     return out
 
 
-def closed_form_response(vessel: Vessel, omega_rad_s=None, heading_rad=None) -> LinearResponse:
+def closed_form_response(
+    vessel: Vessel, omega_rad_s: npt.ArrayLike | None = None, heading_rad: npt.ArrayLike | None = None
+) -> LinearResponse:
     """:func:`closed_form_transfer` of ``vessel`` tabulated (a rough estimate, for a vessel without a
     hydrodynamic database).
 
