@@ -25,8 +25,7 @@ from hooksim_msgs.msg import SeaState as SeaStateMsg
 from sensor_msgs.msg import Imu
 
 from hooksim_core.model.description import LiftConfig
-from hooksim_core.onboard.advisor import Advice
-from hooksim_core.onboard.live import (
+from hooksim_core.model.dynamics import (
     O_ALPHA,
     O_BETA,
     O_LOAD_SHIP,
@@ -34,8 +33,9 @@ from hooksim_core.onboard.live import (
     O_MOMENT,
     O_ROPE_FORCE,
     O_TENSION,
-    ShipKinematics,
 )
+from hooksim_core.onboard.advisor import Advice
+from hooksim_core.onboard.live import ShipKinematics
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.common import s_to_stamp, stamp_to_s

@@ -175,9 +175,6 @@ class Suite:
         """Ask :meth:`wait` to stop the suite (safe to call from a signal handler)."""
         self._stop.set()
 
-    def running(self) -> list[str]:
-        return [c.name for c in self.children if c.process.poll() is None]
-
     def wait(self, timeout_s: float | None = None, poll_s: float = 0.1) -> str:
         """Wait until a stop is requested, a child exits, or ``timeout_s`` passes; returns which
         ("stop", "exit:<name>" or "timeout").  Does not stop anything."""

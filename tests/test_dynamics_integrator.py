@@ -29,8 +29,6 @@ from hooksim_core.model.dynamics import (
 )
 from hooksim_core.model.linear import static_equilibrium
 
-CHANNELS_PER_DOF = 5  # surge..yaw: position, rate and acceleration blocks of 5
-
 
 @pytest.fixture(scope="module")
 def vessel():

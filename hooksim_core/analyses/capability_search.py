@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hooksim_core.errors import InputError
+from hooksim_core.model.dynamics import S_COUNT, S_SUM_V_ABS, S_SUM_V_REL, S_SUMSQ_V_ABS, S_SUMSQ_V_REL
 
 CRITERIA = {
     "relative": "RMS of the load velocity relative to the ship [m/s]",
@@ -66,10 +67,11 @@ def velocity_rms(stats: npt.NDArray[np.float64], frame: str) -> npt.NDArray[np.f
     sqrt(var(v_x) + var(v_y) + var(v_z)); ``stats`` has shape (..., N_STATS) (``dynamics.STAT_CHANNELS``),
     ``frame`` is "relative" or "absolute".  Returns shape (...) [m/s].
     """
-    first = {"relative": 0, "absolute": 6}[frame]
-    count = stats[..., 18:19]
-    mean = stats[..., first : first + 3] / count
-    mean_square = stats[..., first + 3 : first + 6] / count
+    channels = {"relative": (S_SUM_V_REL, S_SUMSQ_V_REL), "absolute": (S_SUM_V_ABS, S_SUMSQ_V_ABS)}
+    sums, squares = channels[frame]
+    count = stats[..., S_COUNT : S_COUNT + 1]
+    mean = stats[..., sums : sums + 3] / count
+    mean_square = stats[..., squares : squares + 3] / count
     return np.sqrt(np.maximum(mean_square - mean * mean, 0.0).sum(axis=-1))
 
 

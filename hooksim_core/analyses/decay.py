@@ -9,7 +9,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hooksim_core.errors import InputError
-from hooksim_core.model.dynamics import N_INPUTS, BatchState, CoupledModel, integrate
+from hooksim_core.model.dynamics import N_INPUTS, O_PHI, BatchState, CoupledModel, integrate
 from hooksim_core.model.linear import static_equilibrium
 
 
@@ -89,5 +89,5 @@ def free_decay(
     outputs = recorded[0]
     state.raise_if_diverged()
     time_s = np.arange(n_steps, dtype=np.float64) * dt_s
-    period, decrement = oscillation_period_and_decrement(time_s, outputs[:, 0] - y_st[0])
+    period, decrement = oscillation_period_and_decrement(time_s, outputs[:, O_PHI] - y_st[0])
     return DecayResult(time_s, outputs, period, decrement, y_st)

@@ -50,13 +50,15 @@ def plot_time_series(
     """Roll, load swing and foundation bending moment of one realisation over time."""
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
-    axes[0].plot(time_s, np.degrees(outputs[:, 0]), lw=0.6)
+    from hooksim_core.model.dynamics import O_ALPHA, O_BETA, O_MOMENT, O_PHI
+
+    axes[0].plot(time_s, np.degrees(outputs[:, O_PHI]), lw=0.6)
     axes[0].set_ylabel("roll phi [deg]")
-    axes[1].plot(time_s, np.degrees(outputs[:, 1]), lw=0.6, label="alpha (transverse)")
-    axes[1].plot(time_s, np.degrees(outputs[:, 2]), lw=0.6, label="beta (longitudinal)")
+    axes[1].plot(time_s, np.degrees(outputs[:, O_ALPHA]), lw=0.6, label="alpha (transverse)")
+    axes[1].plot(time_s, np.degrees(outputs[:, O_BETA]), lw=0.6, label="beta (longitudinal)")
     axes[1].set_ylabel("load swing [deg]")
     axes[1].legend(loc="upper right")
-    axes[2].plot(time_s, np.hypot(outputs[:, 21], outputs[:, 22]) / 1e6, lw=0.6)
+    axes[2].plot(time_s, np.hypot(outputs[:, O_MOMENT], outputs[:, O_MOMENT + 1]) / 1e6, lw=0.6)
     axes[2].set_ylabel("foundation bending [MN m]")
     axes[2].set_xlabel("time [s]")
     axes[0].set_title(title)

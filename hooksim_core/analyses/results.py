@@ -13,6 +13,14 @@ import numpy.typing as npt
 
 from hooksim_core.analyses.capability_search import pooled_rms, velocity_rms
 from hooksim_core.model.description import GRAVITY_M_S2, Lift
+from hooksim_core.model.dynamics import (
+    S_MAX_ALPHA,
+    S_MAX_BENDING,
+    S_MAX_BETA,
+    S_MAX_PHI,
+    S_MAX_TENSION,
+    S_MAX_TORSION,
+)
 
 
 def static_bending_moment_upright_nm(lift: Lift) -> float:
@@ -26,12 +34,12 @@ def realisation_summary(stats: npt.NDArray[np.float64]) -> dict[str, float]:
     return {
         "rms_velocity_relative_m_s": float(velocity_rms(stats, "relative")),
         "rms_velocity_absolute_m_s": float(velocity_rms(stats, "absolute")),
-        "max_roll_deg": math.degrees(stats[12]),
-        "max_abs_alpha_deg": math.degrees(stats[13]),
-        "max_abs_beta_deg": math.degrees(stats[14]),
-        "max_rope_tension_n": float(stats[15]),
-        "max_bending_moment_nm": float(stats[16]),
-        "max_abs_torsion_nm": float(stats[17]),
+        "max_roll_deg": math.degrees(stats[S_MAX_PHI]),
+        "max_abs_alpha_deg": math.degrees(stats[S_MAX_ALPHA]),
+        "max_abs_beta_deg": math.degrees(stats[S_MAX_BETA]),
+        "max_rope_tension_n": float(stats[S_MAX_TENSION]),
+        "max_bending_moment_nm": float(stats[S_MAX_BENDING]),
+        "max_abs_torsion_nm": float(stats[S_MAX_TORSION]),
     }
 
 
@@ -47,4 +55,4 @@ def pooled_summary(stats: npt.NDArray[np.float64]) -> dict[str, float]:
 
 def dynamic_amplification_factor(stats: npt.NDArray[np.float64], lift: Lift) -> float:
     """DAF of Eq. 23: max bending moment over all realisations / the static upright value [-]."""
-    return float(np.max(stats[:, 16]) / static_bending_moment_upright_nm(lift))
+    return float(np.max(stats[:, S_MAX_BENDING]) / static_bending_moment_upright_nm(lift))

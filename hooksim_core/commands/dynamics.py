@@ -30,7 +30,7 @@ def cmd_eigen(args: argparse.Namespace) -> int:
 
 def cmd_decay(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.decay import free_decay
-    from hooksim_core.model.dynamics import OUTPUT_CHANNELS, build_model
+    from hooksim_core.model.dynamics import O_ALPHA, OUTPUT_CHANNELS, build_model
 
     data, lift = load_descriptions(args)
     vessel = data.vessel
@@ -54,7 +54,7 @@ def cmd_decay(args: argparse.Namespace) -> int:
         "log_decrement": None if math.isnan(result.log_decrement) else result.log_decrement,
         "samples": int(len(result.time_s)),
         "static_heel_deg": math.degrees(result.equilibrium_rad[0]),
-        "max_abs_alpha_deg": math.degrees(float(abs(result.outputs[:, 1]).max())),
+        "max_abs_alpha_deg": math.degrees(float(abs(result.outputs[:, O_ALPHA]).max())),
         "load": not args.no_load,
     }
     if args.json:

@@ -58,6 +58,11 @@ OUTPUT_CHANNELS = STATE_CHANNELS + (
     "rope_tension_n",
 )  # fmt: skip
 N_OUTPUTS = len(OUTPUT_CHANNELS)
+# Output channel indices; a vector's index is its x component's (y and z follow).
+O_PHI, O_ALPHA, O_BETA, O_DPHI, O_DALPHA, O_DBETA = range(6)
+O_LOAD_EARTH, O_LOAD_V_EARTH, O_LOAD_SHIP, O_LOAD_V_REL, O_ROPE_FORCE, O_MOMENT = range(6, 24, 3)
+O_TENSION = 24
+assert OUTPUT_CHANNELS[O_MOMENT + 2] == "foundation_torsion_ship_nm" and O_TENSION == N_OUTPUTS - 1
 
 STAT_CHANNELS = (
     "sum_vx_rel", "sum_vy_rel", "sum_vz_rel", "sumsq_vx_rel", "sumsq_vy_rel", "sumsq_vz_rel",
@@ -66,6 +71,10 @@ STAT_CHANNELS = (
     "max_abs_torsion", "count",
 )  # fmt: skip
 N_STATS = len(STAT_CHANNELS)
+# Statistics channel indices; of a vector's sums the x component's (y and z follow).
+S_SUM_V_REL, S_SUMSQ_V_REL, S_SUM_V_ABS, S_SUMSQ_V_ABS = range(0, 12, 3)
+S_MAX_PHI, S_MAX_ALPHA, S_MAX_BETA, S_MAX_TENSION, S_MAX_BENDING, S_MAX_TORSION, S_COUNT = range(12, N_STATS)
+assert STAT_CHANNELS[S_SUMSQ_V_ABS] == "sumsq_vx_abs" and STAT_CHANNELS[S_MAX_BENDING] == "max_bending_moment"
 
 # Packed model parameters (one float64 array, so the kernel signature stays fixed).
 # fmt: off
@@ -358,25 +367,26 @@ def _node_outputs(
             u[I_DPITCH], u[I_DYAW], u[I_DDPITCH], u[I_DDYAW],
             u[I_DDSURGE], u[I_DDSWAY], u[I_DDHEAVE], xst, yst, zst, rope,
         )  # fmt: skip
-        o[0, r], o[1, r], o[2, r], o[3, r], o[4, r], o[5, r] = phi, alpha, beta, y[3, r], y[4, r], y[5, r]
-        o[6, r], o[7, r], o[8, r], o[9, r], o[10, r], o[11, r] = mo[0], mo[1], mo[2], mo[3], mo[4], mo[5]
-        o[12, r], o[13, r], o[14, r], o[15, r], o[16, r], o[17, r] = (
-            mo[6],
-            mo[7],
-            mo[8],
-            mo[9],
-            mo[10],
-            mo[11],
-        )
+        # Element by element (a copy loop here changes how LLVM compiles load_motion: the last bits move).
+        o[O_PHI, r], o[O_ALPHA, r], o[O_BETA, r], o[O_DPHI, r], o[O_DALPHA, r], o[O_DBETA, r] = (
+            phi, alpha, beta, y[3, r], y[4, r], y[5, r],
+        )  # fmt: skip
+        e, ve, sh, vr = O_LOAD_EARTH, O_LOAD_V_EARTH, O_LOAD_SHIP, O_LOAD_V_REL  # load_motion's order
+        o[e, r], o[e + 1, r], o[e + 2, r], o[ve, r], o[ve + 1, r], o[ve + 2, r] = (
+            mo[0], mo[1], mo[2], mo[3], mo[4], mo[5],
+        )  # fmt: skip
+        o[sh, r], o[sh + 1, r], o[sh + 2, r], o[vr, r], o[vr + 1, r], o[vr + 2, r] = (
+            mo[6], mo[7], mo[8], mo[9], mo[10], mo[11],
+        )  # fmt: skip
         # Rope force on the crane tip, m (g_vec - a_M), in the ship frame.
         fx, fy, fz = earth_to_ship(-m * mo[12], -m * mo[13], -m * (mo[14] + g), phi, pitch, yaw)
-        o[18, r], o[19, r], o[20, r] = fx, fy, fz
-        o[21, r] = dy * fz - dz * fy
-        o[22, r] = dz * fx - dx * fz
-        o[23, r] = dx * fy - dy * fx
+        o[O_ROPE_FORCE, r], o[O_ROPE_FORCE + 1, r], o[O_ROPE_FORCE + 2, r] = fx, fy, fz
+        o[O_MOMENT, r] = dy * fz - dz * fy
+        o[O_MOMENT + 1, r] = dz * fx - dx * fz
+        o[O_MOMENT + 2, r] = dx * fy - dy * fx
         # Tension: the force along the unit vector from the tip to the load, R_ST (0, 0, -1).
         ca = cos_small(alpha)
-        o[24, r] = -fx * sin_small(beta) * ca + fy * sin_small(alpha) - fz * cos_small(beta) * ca
+        o[O_TENSION, r] = -fx * sin_small(beta) * ca + fy * sin_small(alpha) - fz * cos_small(beta) * ca
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
@@ -384,20 +394,21 @@ def _accumulate(o: npt.NDArray[np.float64], s: npt.NDArray[np.float64]) -> None:
     """Running sums, sums of squares and maxima s (N_STATS, BLOCK) of the node outputs o."""
     for c in range(3):  # loops over r innermost: they vectorise across realisations
         for r in range(BLOCK):
-            v = o[15 + c, r]
-            s[c, r] += v
-            s[3 + c, r] += v * v
-            w = o[9 + c, r]
-            s[6 + c, r] += w
-            s[9 + c, r] += w * w
+            v = o[O_LOAD_V_REL + c, r]
+            s[S_SUM_V_REL + c, r] += v
+            s[S_SUMSQ_V_REL + c, r] += v * v
+            w = o[O_LOAD_V_EARTH + c, r]
+            s[S_SUM_V_ABS + c, r] += w
+            s[S_SUMSQ_V_ABS + c, r] += w * w
     for r in range(BLOCK):
-        s[12, r] = max(s[12, r], abs(o[0, r]))
-        s[13, r] = max(s[13, r], abs(o[1, r]))
-        s[14, r] = max(s[14, r], abs(o[2, r]))
-        s[15, r] = max(s[15, r], o[24, r])
-        s[16, r] = max(s[16, r], math.sqrt(o[21, r] * o[21, r] + o[22, r] * o[22, r]))
-        s[17, r] = max(s[17, r], abs(o[23, r]))
-        s[18, r] += 1.0
+        s[S_MAX_PHI, r] = max(s[S_MAX_PHI, r], abs(o[O_PHI, r]))
+        s[S_MAX_ALPHA, r] = max(s[S_MAX_ALPHA, r], abs(o[O_ALPHA, r]))
+        s[S_MAX_BETA, r] = max(s[S_MAX_BETA, r], abs(o[O_BETA, r]))
+        s[S_MAX_TENSION, r] = max(s[S_MAX_TENSION, r], o[O_TENSION, r])
+        bending = math.sqrt(o[O_MOMENT, r] * o[O_MOMENT, r] + o[O_MOMENT + 1, r] * o[O_MOMENT + 1, r])
+        s[S_MAX_BENDING, r] = max(s[S_MAX_BENDING, r], bending)
+        s[S_MAX_TORSION, r] = max(s[S_MAX_TORSION, r], abs(o[O_MOMENT + 2, r]))
+        s[S_COUNT, r] += 1.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")

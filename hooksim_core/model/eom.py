@@ -32,11 +32,6 @@ def _rx(c: float, s: float, v0: float, v1: float, v2: float) -> tuple[float, flo
 
 
 @njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
-def _cross(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> tuple[float, float, float]:
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-
-
-@njit(cache=True, inline="always", fastmath=_FAST, error_model="numpy")
 def _w_cross(theta: float, psi: float, v0: float, v1: float, v2: float) -> tuple[float, float, float]:
     """w x v for the small-rotation vector w = (0, theta, psi)."""
     return theta * v2 - psi * v1, psi * v0, -theta * v0

@@ -47,6 +47,10 @@ from hooksim_core.model.dynamics import (
     I_SWAY,
     I_YAW,
     N_INPUTS,
+    O_DPHI,
+    O_LOAD_EARTH,
+    O_LOAD_V_EARTH,
+    O_PHI,
     STATUS_OK,
     BatchState,
     CoupledModel,
@@ -57,11 +61,6 @@ from hooksim_core.model.linear import static_equilibrium
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.linear_response import LinearResponse
 from hooksim_core.waves.sea_state import EarthSeaState
-
-# Output channel indices (dynamics.OUTPUT_CHANNELS).
-O_PHI, O_ALPHA, O_BETA, O_DPHI = 0, 1, 2, 3
-O_LOAD_EARTH, O_LOAD_V_EARTH, O_LOAD_SHIP, O_LOAD_V_REL = 6, 9, 12, 15
-O_ROPE_FORCE, O_MOMENT, O_TENSION = 18, 21, 24
 
 
 @dataclass

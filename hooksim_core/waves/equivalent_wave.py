@@ -106,12 +106,6 @@ def height_point(a: float, b: float) -> float:
     return 2.0 * math.sqrt(a * a + b * b)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def height_crest_point(a: float, b: float, length: float) -> tuple[float, float]:
-    """(H, x_c) [m] of one pair of fit coefficients a, b [m] for a ship of length L [m]."""
-    return height_point(a, b), crest_point(a, b, length)
-
-
 @njit(cache=True, error_model="numpy")
 def _height_and_crest_many(
     a: npt.NDArray[np.float64],

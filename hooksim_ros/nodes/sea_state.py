@@ -109,7 +109,7 @@ class SeaStateSource(Node):
             self.create_subscription(SeaState, "sea_state/true", self._on_true, LATCHED_QOS)
         self.started_at_s: float | None = None  # node time of the scenario start
         self.next_due_s: float | None = None
-        self.published = self.dropouts = self.missing_true = 0
+        self.published = self.dropouts = 0
         self.last: EarthSeaState | None = None
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
@@ -172,8 +172,7 @@ class SeaStateSource(Node):
             true = self.scenario.at(now - self.started_at_s + self.scenario_start_s)
         elif self.true_value is not None:
             true = self.true_value
-        else:
-            self.missing_true += 1
+        else:  # nothing on sea_state/true yet: the diagnostics say so
             return
         value = self.radar.measure(true, self.rng)
         if value is None:
