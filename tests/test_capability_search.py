@@ -7,6 +7,7 @@ import pytest
 
 from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.errors import InputError
+from hooksim_core.model.dynamics import N_STATS, S_COUNT, S_SUM_V_REL, S_SUMSQ_V_REL
 
 
 def search(response, limit=0.2, tol=0.01):
@@ -68,15 +69,18 @@ def test_criteria_are_parsed_with_clear_errors():
 def test_velocity_rms_from_statistics():
     rng = np.random.default_rng(3)
     v = rng.normal(0.1, 0.3, size=(5000, 3))
-    stats = np.zeros(19)
-    stats[0:3], stats[3:6], stats[18] = v.sum(0), (v**2).sum(0), len(v)
+    stats = np.zeros(N_STATS)
+    stats[S_SUM_V_REL : S_SUM_V_REL + 3], stats[S_SUMSQ_V_REL : S_SUMSQ_V_REL + 3] = v.sum(0), (v**2).sum(0)
+    stats[S_COUNT] = len(v)
     assert velocity_rms(stats, "relative") == pytest.approx(math.sqrt(v.var(axis=0).sum()), rel=1e-9)
     assert pooled_rms(np.array([0.1, 0.2])) == pytest.approx(math.sqrt((0.01 + 0.04) / 2))
 
 
-def test_a_diverged_run_counts_as_too_high():
-    # The response model breaks down above 3 m (the integrator reports divergence: inf).
-    outcome, _ = search(lambda hs: math.inf if hs > 3.0 else 0.05 * hs)
-    assert outcome.message == "limit above 10 m" or outcome.limiting_hs_m == pytest.approx(3.0, abs=0.011)
-    outcome, _ = search(lambda hs: math.inf if hs > 1.5 else 0.1 * hs)
-    assert outcome.limiting_hs_m == pytest.approx(1.5, abs=0.011)
+@pytest.mark.parametrize(("breaks_above_m", "slope"), [(3.0, 0.05), (1.5, 0.1)])
+def test_a_diverged_run_counts_as_too_high(breaks_above_m, slope):
+    """Above ``breaks_above_m`` the integrator diverges (inf): the limit is there, below the 4 m and 2 m that
+    the finite values alone would give (a divergence counted as meeting the criterion would end at the top
+    of the range instead)."""
+    outcome, _ = search(lambda hs: math.inf if hs > breaks_above_m else slope * hs)
+    assert outcome.message == "converged"
+    assert outcome.limiting_hs_m == pytest.approx(breaks_above_m, abs=0.011)
