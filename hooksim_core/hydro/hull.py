@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError, read_text
 
@@ -75,10 +76,10 @@ class Hull:
     name: str
     source: str
     symmetric: bool
-    x_m: np.ndarray = field(repr=False)
-    sections_yz_m: tuple[np.ndarray, ...] = field(repr=False)
-    polygons_yz_m: np.ndarray = field(repr=False)
-    deck_edges_yz_m: np.ndarray = field(repr=False)
+    x_m: npt.NDArray[np.float64] = field(repr=False)
+    sections_yz_m: tuple[npt.NDArray[np.float64], ...] = field(repr=False)
+    polygons_yz_m: npt.NDArray[np.float64] = field(repr=False)
+    deck_edges_yz_m: npt.NDArray[np.float64] = field(repr=False)
 
     @property
     def n_stations(self) -> int:
@@ -106,7 +107,7 @@ class Hull:
 # --------------------------------------------------------------------------------------------------------
 
 
-def _first_self_intersection(points: np.ndarray, closed: bool) -> tuple[int, int] | None:
+def _first_self_intersection(points: npt.NDArray[np.float64], closed: bool) -> tuple[int, int] | None:
     """Indices (i, j), i < j, of two edges (edge i joins point i and i + 1) that intersect, or None.
 
     Non-adjacent edges must not touch; adjacent edges share their common point but must not fold back onto
@@ -122,10 +123,15 @@ def _first_self_intersection(points: np.ndarray, closed: bool) -> tuple[int, int
     live = np.any(d[i] != 0.0, axis=1) & np.any(d[j] != 0.0, axis=1)
     adjacent = (j == i + 1) | (closed & (i == 0) & (j == n - 1))
 
-    def orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    def orient(
+        a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], c: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
         return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
 
-    def within(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:  # c on segment ab if collinear
+    def within(
+        a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], c: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.bool_]:
+        """c on the segment ab, if collinear."""
         lo, hi = np.minimum(a, b), np.maximum(a, b)
         return np.all((lo <= c) & (c <= hi), axis=1)
 
@@ -151,12 +157,12 @@ def _fmt(x: float) -> str:
     return repr(float(x)) if math.isfinite(x) else str(x)
 
 
-def _signed_area(poly: np.ndarray) -> float:
+def _signed_area(poly: npt.NDArray[np.float64]) -> float:
     y, z = poly[:, 0], poly[:, 1]
     return 0.5 * float(np.sum(y[:-1] * z[1:] - y[1:] * z[:-1]))
 
 
-def _closed_polygon(points: np.ndarray, symmetric: bool) -> np.ndarray:
+def _closed_polygon(points: npt.NDArray[np.float64], symmetric: bool) -> npt.NDArray[np.float64]:
     """The section as a closed counter-clockwise polygon (last vertex = first)."""
     if symmetric:
         port = points
@@ -173,7 +179,7 @@ def _closed_polygon(points: np.ndarray, symmetric: bool) -> np.ndarray:
     return poly
 
 
-def _deck_edges(points: np.ndarray, symmetric: bool) -> np.ndarray:
+def _deck_edges(points: npt.NDArray[np.float64], symmetric: bool) -> npt.NDArray[np.float64]:
     if symmetric:
         y, z = points[-1]
         return np.array([[-y, z], [y, z]])
@@ -183,7 +189,7 @@ def _deck_edges(points: np.ndarray, symmetric: bool) -> np.ndarray:
 
 
 def _check_section(
-    points: np.ndarray,
+    points: npt.NDArray[np.float64],
     symmetric: bool,
     where: Callable[[int], str],
     what: str,
@@ -254,7 +260,13 @@ def _check_section(
             raise InputError(f"{line_of(0)}{what} encloses no area; a full section must enclose its hull")
 
 
-def _build(name: str, source: str, symmetric: bool, x: np.ndarray, sections: Sequence[np.ndarray]) -> Hull:
+def _build(
+    name: str,
+    source: str,
+    symmetric: bool,
+    x: npt.NDArray[np.float64],
+    sections: Sequence[npt.NDArray[np.float64]],
+) -> Hull:
     polygons = [_closed_polygon(p, symmetric) for p in sections]
     n_vertices = max(len(p) for p in polygons)
     padded = np.empty((len(polygons), n_vertices, 2))
@@ -276,8 +288,8 @@ def _build(name: str, source: str, symmetric: bool, x: np.ndarray, sections: Seq
 
 
 def make_hull(
-    x_m: Sequence[float] | np.ndarray,
-    sections_yz_m: Sequence[Sequence[Sequence[float]] | np.ndarray],
+    x_m: Sequence[float] | npt.NDArray[np.float64],
+    sections_yz_m: Sequence[Sequence[Sequence[float]] | npt.NDArray[np.float64]],
     *,
     symmetric: bool = True,
     name: str = "hull",
@@ -469,14 +481,19 @@ def parse_offsets(text: str, source: str) -> Hull:
             )
         pts = np.array([(y, z) for _, y, z in rows], dtype=float).reshape(-1, 2)
         lines = [r[0] for r in rows]
+
+        def where(i: int, lines: list[int] = lines) -> str:
+            return f"(line {lines[i]})" if i < len(lines) else "(deck)"
+
+        def line_of(i: int, lines: list[int] = lines, lineno: int = lineno) -> str:
+            return f"{source}: line {lines[i] if i < len(lines) else lineno}: "
+
         _check_section(
             pts,
             symmetric,
-            where=lambda i, lines=lines: f"(line {lines[i]})" if i < len(lines) else "(deck)",
+            where=where,
             what=f"station {_fmt(x)}",
-            line_of=lambda i, lines=lines, lineno=lineno: (
-                f"{source}: line {lines[i] if i < len(lines) else lineno}: "
-            ),
+            line_of=line_of,
             unit=unit_name,
             metres_per_unit=units,
         )

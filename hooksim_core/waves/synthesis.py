@@ -550,7 +550,7 @@ class BatchSynthesis:
         )
         self.tail = tail
         self.band = batch_band(sea_state, grid, tail)
-        self._omega = np.arange(self.band[0], self.band[1] + 1) * grid.d_omega_rad_s
+        self._omega = np.arange(self.band[0], self.band[1] + 1, dtype=np.float64) * grid.d_omega_rad_s
         density = sea_state.density(self._omega)
         self._base_amplitude = np.sqrt(2.0 * density * grid.d_omega_rad_s)
         check_frequency_range(response, self._omega, density, range_threshold)
