@@ -16,7 +16,7 @@ def isolate_ros() -> int:
     global _domain_lock
     for i in range(100):
         domain = 1 + (os.getpid() + i) % 100
-        handle = open(Path(tempfile.gettempdir()) / f"hooksim-test-ros-domain-{domain}.lock", "a+")  # noqa: SIM115
+        handle = open(Path(tempfile.gettempdir()) / f"hooksim-test-ros-domain-{domain}.lock", "a+")
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:

@@ -348,7 +348,7 @@ def _stream_read(path: Path) -> list[Any]:
                     channel = channels[record.channel_id]
                     decode = factory.decoder_for(channel.message_encoding, schemas[channel.schema_id])
                     decoded.append(decode(record.data))
-        except Exception:  # noqa: BLE001 - the end of a file cut short
+        except Exception:  # the end of a file cut short
             pass
     return decoded
 
@@ -408,7 +408,7 @@ def test_sigkill_leaves_a_file_readable_up_to_its_last_chunk_and_repair_complete
     readable = [_values(m) for m in _stream_read(path)]
     assert 40 <= len(readable) <= 80
     assert readable == sent[: len(readable)]
-    with open(path, "rb") as stream, pytest.raises(Exception):  # noqa: B017, PT011 - no footer: mcap cannot seek
+    with open(path, "rb") as stream, pytest.raises(Exception):  # noqa: B017 - no footer: mcap cannot seek
         make_reader(stream).get_summary()
     assert hooksim_main(["bag", "repair", str(path)]) == 0
     summary, messages, metadata = _read(path)

@@ -11,17 +11,23 @@ import math
 import shlex
 import sys
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hooksim_core.cli import finite_float, positive_float, print_json
 from hooksim_core.errors import InputError
 
+if TYPE_CHECKING:
+    from hooksim_core.hydro.database import HydroDatabase
+    from hooksim_core.io.capytaine import HullSections
+    from hooksim_core.model.description import Vessel
+
 DEFAULT_HEADINGS = "0:360:15"
 PLOT_HEADINGS = "0,45,90,135,180"
 
 
-def _vessel(args: argparse.Namespace):  # noqa: ANN202 - Vessel
+def _vessel(args: argparse.Namespace) -> Vessel:
     from hooksim_core.case_study import load_vessel_data
 
     return load_vessel_data(args.vessel).vessel
@@ -53,7 +59,7 @@ def _dry_radii(args: argparse.Namespace) -> tuple[float, float, float]:
     return float(radii[0]), float(radii[1]), float(radii[2])
 
 
-def _mass_matrix(args: argparse.Namespace, vessel) -> np.ndarray:  # noqa: ANN001 - Vessel
+def _mass_matrix(args: argparse.Namespace, vessel: Vessel) -> np.ndarray:
     from hooksim_core.hydro.database import rigid_body_mass_matrix
 
     return rigid_body_mass_matrix(
@@ -61,11 +67,11 @@ def _mass_matrix(args: argparse.Namespace, vessel) -> np.ndarray:  # noqa: ANN00
     )
 
 
-def _hull_sections(args: argparse.Namespace, vessel):  # noqa: ANN001, ANN202 - Vessel -> HullSections
+def _hull_sections(args: argparse.Namespace, vessel: Vessel) -> HullSections:
     """--hull vessel (the vessel file's [hull] offsets, else the parametric hull), parametric, or a file."""
     from hooksim_core.io.capytaine import hull_sections_from_hull, parametric_hull
 
-    def parametric():  # noqa: ANN202
+    def parametric() -> HullSections:
         return parametric_hull(
             vessel.length_pp_m,
             vessel.breadth_m,
@@ -163,7 +169,7 @@ def cmd_compute(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_db(args: argparse.Namespace):  # noqa: ANN202 - HydroDatabase
+def _load_db(args: argparse.Namespace) -> HydroDatabase:
     from hooksim_core import case_study
     from hooksim_core.hydro.database import load_database
 

@@ -86,7 +86,7 @@ def export_csv(
         raise BagError(f"{topic}: only ros2msg schemas with cdr messages can be exported")
     try:
         decode = DecoderFactory().decoder_for("cdr", schema)
-    except Exception as exc:  # noqa: BLE001 - mcap_ros2 raises several kinds on a bad schema
+    except Exception as exc:  # mcap_ros2 raises several kinds on a bad schema
         raise BagError(f"{topic}: the schema of {schema.name} in the bag does not parse: {exc}") from None
     assert decode is not None
     start = bag.start_ns or 0
@@ -95,7 +95,7 @@ def export_csv(
         for m in bag.iter_messages([topic]):
             try:
                 yield m, decode(m.data)
-            except Exception as exc:  # noqa: BLE001
+            except Exception as exc:
                 raise BagError(
                     f"{topic}: message at log time {m.log_time_ns} ns does not decode: {exc}"
                 ) from None
@@ -112,7 +112,7 @@ def export_csv(
         columns.update(dict.fromkeys(row))
     out = Path(out)
     try:
-        handle = open(out, "w", newline="", encoding="utf-8")  # noqa: SIM115
+        handle = open(out, "w", newline="", encoding="utf-8")
     except OSError as exc:
         raise BagError(f"cannot write {out}: {exc.strerror}") from None
     rows = 0

@@ -167,7 +167,7 @@ def scan(path: str | os.PathLike[str]) -> tuple[ScanState, Iterator[Any]]:
                         else:
                             stop(f"bytes after the footer at byte {offset} are not the closing magic", True)
                         return
-                except Exception as exc:  # noqa: BLE001 - any parse failure means damaged data here
+                except Exception as exc:  # any parse failure means damaged data here
                     what = Opcode(opcode).name.lower() if opcode in Opcode._value2member_map_ else opcode
                     stop(f"damaged {what} record at byte {offset}: {exc or type(exc).__name__}", True)
                     return

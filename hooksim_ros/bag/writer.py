@@ -22,7 +22,7 @@ class _UnbufferedSink:
     """
 
     def __init__(self, path: Path) -> None:
-        self._file = open(path, "wb", buffering=0)  # noqa: SIM115 - closed by close()
+        self._file = open(path, "wb", buffering=0)  # closed by close()
         self._position = 0
 
     def write(self, data: bytes | bytearray | memoryview) -> int:
