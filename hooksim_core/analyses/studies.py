@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.analyses.capability_table import CapabilityTable
@@ -97,10 +98,10 @@ class SeawayRun:
         One line per realisation that diverged (its statistics stop there).
     """
 
-    stats: np.ndarray
-    outputs: np.ndarray | None
-    elevation_m: np.ndarray | None
-    time_s: np.ndarray | None
+    stats: npt.NDArray[np.float64]
+    outputs: npt.NDArray[np.float64] | None
+    elevation_m: npt.NDArray[np.float64] | None
+    time_s: npt.NDArray[np.float64] | None
     simulated_s: float
     wall_s: float
     divergence: list[str]
@@ -145,6 +146,7 @@ def run_seaway(
             model, chunk.inputs, dt_s, states[chunk.block], record=record and keep, accumulate=keep
         )
         if out is not None:
+            assert outputs is not None and elevation is not None and chunk.elevation_m is not None  # record
             lanes = slice(
                 chunk.block * SYNTHESIS_BLOCK, chunk.block * SYNTHESIS_BLOCK + len(chunk.realisations)
             )
@@ -165,7 +167,7 @@ def run_seaway(
         stats=stats,
         outputs=outputs,
         elevation_m=elevation,
-        time_s=np.arange(keep_steps) * dt_s if record else None,
+        time_s=np.arange(keep_steps, dtype=np.float64) * dt_s if record else None,
         simulated_s=n * grid.n_steps * dt_s,
         wall_s=time.perf_counter() - start,
         divergence=divergence,
@@ -191,7 +193,7 @@ class CapabilityResult:
 
     table: CapabilityTable
     simulations: int
-    evaluations: np.ndarray
+    evaluations: npt.NDArray[np.int64]
     simulated_s: float
     wall_s: float
 
@@ -200,8 +202,8 @@ def capability(
     vessel: Vessel,
     lift: Lift,
     response: LinearResponse,
-    peak_periods_s: Sequence[float],
-    encounter_angles_rad: Sequence[float],
+    peak_periods_s: npt.ArrayLike,
+    encounter_angles_rad: npt.ArrayLike,
     criteria: Sequence[Criterion],
     n_seeds: int = 5,
     duration_s: float = 10_000.0,
@@ -253,7 +255,9 @@ def capability(
                 out=stacked[i * n_seeds : (i + 1) * n_seeds],
             )
         signals = (stacked, {cell: i for i, cell in enumerate(group)})
-        history = {(c, t, m): ([], []) for c in range(n_c) for t, m in group}
+        history: dict[tuple[int, int, int], tuple[list[float], list[float]]] = {
+            (c, t, m): ([], []) for c in range(n_c) for t, m in group
+        }
         pending = {key: next_wave_height([], [], criteria[key[0]].limit_m_s, tol_m) for key in history}
         while True:
             wanted = sorted(
@@ -305,7 +309,19 @@ def capability(
     )
 
 
-def _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> BatchState:
+# A group's integrator input series at Hs = 1 m, one row per (cell, seed), and each (t, m) cell's position.
+_GroupSignals = tuple[npt.NDArray[np.float64], dict[tuple[int, int], int]]
+
+
+def _batched_run(
+    model: CoupledModel,
+    signals: _GroupSignals,
+    wanted: Sequence[tuple[int, int, float]],
+    n_seeds: int,
+    grid: TimeGrid,
+    warm_steps: int,
+    dt_s: float,
+) -> BatchState:
     """Integrate every (cell, hs) of ``wanted`` for all seeds in one batch; lanes i * n_seeds + k.
 
     ``signals = (stacked, index)``: the integrator's input series at Hs = 1 m, one row per (cell, seed),
@@ -322,13 +338,21 @@ def _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> Bat
     return state
 
 
-def _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> dict:
+def _evaluate(
+    model: CoupledModel,
+    signals: _GroupSignals,
+    wanted: Sequence[tuple[int, int, float]],
+    n_seeds: int,
+    grid: TimeGrid,
+    warm_steps: int,
+    dt_s: float,
+) -> dict[tuple[int, int, float], dict[str, float]]:
     """Pooled RMS (relative, absolute) for each (t, m, hs) in ``wanted``; inf where a realisation diverged."""
     state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
     failed = state.status != STATUS_OK
     rel = velocity_rms(state.stats, "relative")
     ab = velocity_rms(state.stats, "absolute")
-    result = {}
+    result: dict[tuple[int, int, float], dict[str, float]] = {}
     for i, key in enumerate(wanted):
         lanes = slice(i * n_seeds, (i + 1) * n_seeds)
         broke = bool(np.any(failed[lanes]))
@@ -340,8 +364,8 @@ def _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s) -> dict:
 
 
 def input_transfer(
-    response: LinearResponse, omega_rad_s: np.ndarray, mu_rad: float, length_m: float
-) -> np.ndarray:
+    response: LinearResponse, omega_rad_s: npt.NDArray[np.float64], mu_rad: float, length_m: float
+) -> npt.NDArray[np.complex128]:
     """Complex amplitude of every integrator input channel per unit wave amplitude, (N_INPUTS, n_w).
 
     The synthesis's coefficients (:func:`signal_coefficients`) of unit components: positions from the
@@ -368,14 +392,16 @@ class RollRao:
         Frequencies of the local maxima [rad/s] (refined by a parabola through the neighbours).
     """
 
-    omega_rad_s: np.ndarray
-    with_load: np.ndarray
-    without_load: np.ndarray
+    omega_rad_s: npt.NDArray[np.float64]
+    with_load: npt.NDArray[np.float64]
+    without_load: npt.NDArray[np.float64]
     peaks_with_load_rad_s: list[float]
     peaks_without_load_rad_s: list[float]
 
 
-def _peaks(omega: np.ndarray, value: np.ndarray, prominence: float = 0.02) -> list[float]:
+def _peaks(
+    omega: npt.NDArray[np.float64], value: npt.NDArray[np.float64], prominence: float = 0.02
+) -> list[float]:
     inner = np.flatnonzero((value[1:-1] > value[:-2]) & (value[1:-1] >= value[2:])) + 1
     found = []
     for i in inner:
@@ -392,7 +418,7 @@ def roll_rao(
     vessel: Vessel,
     lift: Lift,
     response: LinearResponse,
-    omega_rad_s: np.ndarray | None = None,
+    omega_rad_s: npt.NDArray[np.float64] | None = None,
     mu_rad: float = math.pi / 2,
 ) -> RollRao:
     """The linearised roll RAO per unit wave slope with and without the load (the paper's Fig. 5)."""
@@ -420,8 +446,8 @@ class DafCurve:
     """
 
     peak_period_s: float
-    hs_m: np.ndarray
-    daf: np.ndarray
+    hs_m: npt.NDArray[np.float64]
+    daf: npt.NDArray[np.float64]
     simulated_s: float
     wall_s: float
 

@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -567,6 +568,15 @@ def equivalent_wave_elevation(
     return 0.5 * h * np.cos(2.0 * math.pi * (x_ship_m - c) / length_m)
 
 
+class ModelKwargs(TypedDict):
+    """A lever table's arguments of :func:`hooksim_core.model.dynamics.build_model`."""
+
+    lever_table_m: npt.NDArray[np.float64]
+    heel_step_rad: float
+    wave_height_step_m: float
+    wave_crest_step_m: float
+
+
 @dataclass(frozen=True, eq=False)
 class LeverTable:
     """Righting lever h(phi, H, x_c) in the static equivalent wave, on the uniform grids of the kernel.
@@ -621,7 +631,7 @@ class LeverTable:
     def crest_m(self) -> npt.NDArray[np.float64]:
         return np.arange(self.table_m.shape[2], dtype=np.float64) * self.crest_step_m
 
-    def model_kwargs(self) -> dict[str, object]:
+    def model_kwargs(self) -> ModelKwargs:
         """The table as keyword arguments of :func:`hooksim_core.model.dynamics.build_model`."""
         return {
             "lever_table_m": self.table_m,
