@@ -62,8 +62,9 @@ from hooksim_ros.common import (
     STREAM_QOS,
     WARN,
     WORLD_FRAME,
+    ParameterSpec,
     accepted,
-    declare,
+    declare_all,
     diagnostic_array,
     diagnostic_status,
     now_s,
@@ -104,57 +105,55 @@ def resolve_function(spec: str):
     return function
 
 
-class CapabilityAdvisor(Node):
-    """Capability advice from a table, the latest sea-state estimate, the heading and the lift."""
-
-    def __init__(self) -> None:
-        super().__init__("capability_advisor")
-        table_file = declare(
-            self,
+def parameter_table() -> tuple[ParameterSpec, ...]:
+    """The advisor's parameters (docs/ros.md)."""
+    spec = ParameterSpec
+    return (
+        spec(
             "table_file",
             str(case_study.capability_table_path()),
             "capability table (hooksim-capability/1); '' = compute one for the current lift at start-up "
             "(default: the case study's)",
             read_only=True,
-        )
-        self.table_function = declare(
-            self,
+        ),
+        spec(
             "table_function",
             DEFAULT_TABLE_FUNCTION,
             "'module:function' that computes a table for a lift without one: "
             "f(vessel, lift[, progress, response, hull])",
             read_only=True,
-        )
-        self.vessel_file = declare(
-            self, "vessel_file", "", "vessel for computed tables ('' = case study)", read_only=True
-        )
-        self.lift_file = declare(
-            self, "lift_file", "", "base lift for computed tables ('' = case study)", read_only=True
-        )
-        declare(
-            self, "stale_after_s", 300.0, "estimates older than this are not used [s]", low=1.0, high=86400.0
-        )
-        declare(
-            self, "hysteresis_m", 0.1, "margin below alpha x limit to go back to GO [m]", low=0.0, high=5.0
-        )
-        declare(
-            self, "alpha_factor", 1.0, "DNV-ST-N001 alpha factor on the limiting Hs [-]", low=0.01, high=1.0
-        )
-        window = declare(
-            self,
+        ),
+        spec("vessel_file", "", "vessel for computed tables ('' = case study)", read_only=True),
+        spec("lift_file", "", "base lift for computed tables ('' = case study)", read_only=True),
+        spec("stale_after_s", 300.0, "estimates older than this are not used [s]", 1.0, 86400.0),
+        spec("hysteresis_m", 0.1, "margin below alpha x limit to go back to GO [m]", 0.0, 5.0),
+        spec("alpha_factor", 1.0, "DNV-ST-N001 alpha factor on the limiting Hs [-]", 0.01, 1.0),
+        spec(
             "heading_window_s",
             60.0,
             "the ship heading is the mean yaw over this span of ship/pose stamps up to the estimate's stamp "
             "(0 = the pose at that time) [s]",
-            low=0.0,
-            high=3600.0,
+            0.0,
+            3600.0,
             read_only=True,
-        )
-        declare(self, "heading_step_deg", 1.0, "grid of the best-heading search [deg]", low=0.1, high=45.0)
-        period = declare(
-            self, "publish_period_s", 1.0, "advice heartbeat (wall clock) [s]", low=0.05, high=60.0
-        )
-        self.frame_id = declare(self, "frame_id", WORLD_FRAME, "ENU frame of the headings", read_only=True)
+        ),
+        spec("heading_step_deg", 1.0, "grid of the best-heading search [deg]", 0.1, 45.0),
+        spec("publish_period_s", 1.0, "advice heartbeat (wall clock) [s]", 0.05, 60.0),
+        spec("frame_id", WORLD_FRAME, "ENU frame of the headings", read_only=True),
+    )
+
+
+class CapabilityAdvisor(Node):
+    """Capability advice from a table, the latest sea-state estimate, the heading and the lift."""
+
+    def __init__(self) -> None:
+        super().__init__("capability_advisor")
+        p = declare_all(self, parameter_table())
+        table_file = p["table_file"]
+        self.table_function = p["table_function"]
+        self.vessel_file, self.lift_file = p["vessel_file"], p["lift_file"]
+        window, period = p["heading_window_s"], p["publish_period_s"]
+        self.frame_id = p["frame_id"]
         self.settings = self._settings({})
         self.add_on_set_parameters_callback(self._on_set_parameters)
 

@@ -46,9 +46,15 @@ from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.io.toml import check_lift_fits_vessel
 from hooksim_core.model.description import Lift, LiftConfig
 from hooksim_core.onboard.live import LiveSimulation, Sample, load_world, ship_kinematics
+from hooksim_core.onboard.pacing import Pacer
 from hooksim_core.onboard.sea_state_source import load_scenario
 from hooksim_core.waves.headings import wrap_pi
-from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.sea_state import (
+    LONG_CRESTED_SPREADING_EXPONENT,
+    ONBOARD_GAMMA,
+    ONBOARD_SPREADING_EXPONENT,
+    EarthSeaState,
+)
 from hooksim_ros.common import (
     CRANE_FRAME,
     ERROR,
@@ -58,8 +64,9 @@ from hooksim_ros.common import (
     STREAM_QOS,
     WARN,
     WORLD_FRAME,
+    ParameterSpec,
     accepted,
-    declare,
+    declare_all,
     diagnostic_array,
     diagnostic_status,
     finite,
@@ -80,8 +87,95 @@ from hooksim_ros.conversions import (
 
 SEA_PARAMETERS = ("hs_m", "tp_s", "wave_direction_from_deg", "spreading_exponent", "jonswap_gamma")
 LIFT_PARAMETERS = ("crane_tip_ship_m", "rope_length_m", "load_mass_kg")
-MIN_SLEEP_S = 0.01  # faster than real time: the loop wakes at most 100 times a second (and so does /clock)
-MAX_LAG_S = 0.5  # behind the wall clock by more than this: an overrun, the backlog is dropped
+WAIT_POLL_S = 0.1  # while holding simulated time for /clock subscribers: how often to look [s, wall]
+DIVERGENCE_LOG_PERIOD_S = 1.0  # divergences are logged at most this often [s, wall]
+
+# Declared first: the lift's parameters default to the lift file's values.
+FILE_PARAMETERS = (
+    ParameterSpec("vessel_file", "", "vessel (hooksim-vessel/1 TOML); '' = case study", read_only=True),
+    ParameterSpec("lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True),
+)
+
+
+def parameter_table(lift: Lift) -> tuple[ParameterSpec, ...]:
+    """The simulator's parameters after ``FILE_PARAMETERS`` (docs/ros.md), the lift's from ``lift``."""
+    spec = ParameterSpec
+    return (
+        spec(
+            "crane_tip_ship_m",
+            [float(v) for v in lift.crane_tip_ship_m],
+            "crane tip [x, y, z] in base_link from the CG [m]",
+            constraints="3 finite values; z above the keel",
+        ),
+        spec("rope_length_m", float(lift.rope_length_m), "rope length tip to load [m]", 1.0, 200.0),
+        spec("load_mass_kg", float(lift.load_mass_kg), "load mass [kg]", 0.0, 5.0e6),
+        spec("hs_m", 2.0, "significant wave height [m] (0 = calm)", 0.0, 20.0),
+        spec("tp_s", 9.0, "peak period [s]", 1.0, 30.0),
+        spec("wave_direction_from_deg", -75.0, "mean direction waves come FROM, ENU [deg]", -360.0, 360.0),
+        spec(
+            "spreading_exponent",
+            ONBOARD_SPREADING_EXPONENT,
+            "cos-2s spreading s [-] (0 or 1000 = long-crested)",
+            0.0,
+            LONG_CRESTED_SPREADING_EXPONENT,
+        ),
+        spec("jonswap_gamma", ONBOARD_GAMMA, "JONSWAP peak enhancement [-]", 1.0, 10.0),
+        spec(
+            "lever",
+            "waves",
+            "righting lever: 'waves' (equivalent wave, from the vessel's hull, as the analyses) or 'calm'",
+            read_only=True,
+            constraints="'waves' or 'calm'",
+        ),
+        spec(
+            "sea_state_scenario",
+            "",
+            "'' = the sea-state parameters; 'demo' or a scenario CSV = follow that scenario",
+            read_only=True,
+        ),
+        spec(
+            "scenario_update_s",
+            300.0,
+            "re-sample the followed scenario every [s]",
+            10.0,
+            86400.0,
+            read_only=True,
+        ),
+        spec("ship_yaw_deg", 0.0, "mean heading, ENU yaw (0 = East, 90 = North) [deg]", -360.0, 360.0),
+        spec("blend_time_s", 60.0, "fade time of a sea-state or heading change [s]", 0.0, 3600.0),
+        spec("seed", 0, "seaway seed", 0, 2**31 - 1, read_only=True),
+        spec("output_rate_hz", 20.0, "output rate [Hz of simulated time]", 1.0, 100.0, read_only=True),
+        spec("time_scale", 1.0, "simulated s per wall s (1 = real time)", 0.01, 10000.0, read_only=True),
+        spec("duration_s", 0.0, "simulated time, then exit [s] (0 = endless)", 0.0, 1e9, read_only=True),
+        spec(
+            "clock_start_s",
+            0.0,
+            "stamp of simulated time 0 [s since 1970] (0 = the wall clock at start-up)",
+            0.0,
+            1e10,
+            read_only=True,
+        ),
+        spec(
+            "wait_for_clock_subscribers",
+            0,
+            "hold simulated time at 0 until this many /clock subscribers (use_sim_time nodes) are there",
+            0,
+            100,
+            read_only=True,
+        ),
+        spec("n_components", 300, "wave components per realisation", 10, 5000, read_only=True),
+        spec(
+            "swing_limit_deg",
+            75.0,
+            "load swing beyond which the integration counts as diverged (model validity) [deg]",
+            0.001,
+            89.0,
+            read_only=True,
+        ),
+        spec("world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True),
+        spec("ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True),
+        spec("crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True),
+    )
 
 
 class Simulator(Node):
@@ -89,165 +183,31 @@ class Simulator(Node):
 
     def __init__(self) -> None:
         super().__init__("simulator")
-        vessel_file = declare(
-            self, "vessel_file", "", "vessel (hooksim-vessel/1 TOML); '' = case study", read_only=True
-        )
-        lift_file = declare(
-            self, "lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True
-        )
+        files = declare_all(self, FILE_PARAMETERS)
+        vessel_file, lift_file = files["vessel_file"], files["lift_file"]
         data, self.base_lift = load_descriptions(vessel_file or None, lift_file or None)
         self.vessel = data.vessel
-        lift = self.base_lift
-        declare(
-            self,
-            "crane_tip_ship_m",
-            [float(v) for v in lift.crane_tip_ship_m],
-            "crane tip [x, y, z] in base_link from the CG [m]",
-            constraints="3 finite values; z above the keel",
-        )
-        declare(
-            self,
-            "rope_length_m",
-            float(lift.rope_length_m),
-            "rope length tip to load [m]",
-            low=1.0,
-            high=200.0,
-        )
-        declare(self, "load_mass_kg", float(lift.load_mass_kg), "load mass [kg]", low=0.0, high=5.0e6)
-        declare(self, "hs_m", 2.0, "significant wave height [m] (0 = calm)", low=0.0, high=20.0)
-        declare(self, "tp_s", 9.0, "peak period [s]", low=1.0, high=30.0)
-        declare(
-            self,
-            "wave_direction_from_deg",
-            -75.0,
-            "mean direction waves come FROM, ENU [deg]",
-            low=-360.0,
-            high=360.0,
-        )
-        declare(
-            self,
-            "spreading_exponent",
-            10.0,
-            "cos-2s spreading s [-] (0 or 1000 = long-crested)",
-            low=0.0,
-            high=1000.0,
-        )
-        declare(self, "jonswap_gamma", 3.3, "JONSWAP peak enhancement [-]", low=1.0, high=10.0)
-        lever = declare(
-            self,
-            "lever",
-            "waves",
-            "righting lever: 'waves' (equivalent wave, from the vessel's hull, as the analyses) or 'calm'",
-            read_only=True,
-            constraints="'waves' or 'calm'",
-        )
-        scenario = declare(
-            self,
-            "sea_state_scenario",
-            "",
-            "'' = the sea-state parameters; 'demo' or a scenario CSV = follow that scenario",
-            read_only=True,
-        )
-        self.scenario_update_s = declare(
-            self,
-            "scenario_update_s",
-            300.0,
-            "re-sample the followed scenario every [s]",
-            low=10.0,
-            high=86400.0,
-            read_only=True,
-        )
-        declare(
-            self,
-            "ship_yaw_deg",
-            0.0,
-            "mean heading, ENU yaw (0 = East, 90 = North) [deg]",
-            low=-360.0,
-            high=360.0,
-        )
-        declare(
-            self, "blend_time_s", 60.0, "fade time of a sea-state or heading change [s]", low=0.0, high=3600.0
-        )
-        seed = declare(self, "seed", 0, "seaway seed", low=0, high=2**31 - 1, read_only=True)
-        rate = declare(
-            self,
-            "output_rate_hz",
-            20.0,
-            "output rate [Hz of simulated time]",
-            low=1.0,
-            high=100.0,
-            read_only=True,
-        )
-        self.time_scale = declare(
-            self,
-            "time_scale",
-            1.0,
-            "simulated s per wall s (1 = real time)",
-            low=0.01,
-            high=10000.0,
-            read_only=True,
-        )
-        self.duration_s = declare(
-            self,
-            "duration_s",
-            0.0,
-            "simulated time, then exit [s] (0 = endless)",
-            low=0.0,
-            high=1e9,
-            read_only=True,
-        )
-        self.clock_start_s = declare(
-            self,
-            "clock_start_s",
-            0.0,
-            "stamp of simulated time 0 [s since 1970] (0 = the wall clock at start-up)",
-            low=0.0,
-            high=1e10,
-            read_only=True,
-        )
-        self.wait_for_clock_subscribers = declare(
-            self,
-            "wait_for_clock_subscribers",
-            0,
-            "hold simulated time at 0 until this many /clock subscribers (use_sim_time nodes) are there",
-            low=0,
-            high=100,
-            read_only=True,
-        )
-        n_components = declare(
-            self, "n_components", 300, "wave components per realisation", low=10, high=5000, read_only=True
-        )
-        swing_limit = declare(
-            self,
-            "swing_limit_deg",
-            75.0,
-            "load swing beyond which the integration counts as diverged (model validity) [deg]",
-            low=0.001,
-            high=89.0,
-            read_only=True,
-        )
-        self.world_frame = declare(self, "world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True)
-        self.ship_frame = declare(self, "ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True)
-        self.crane_frame = declare(
-            self, "crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True
-        )
+        p = declare_all(self, parameter_table(self.base_lift))
+        self.scenario_update_s = p["scenario_update_s"]
+        self.wait_for_clock_subscribers = p["wait_for_clock_subscribers"]
+        self.world_frame, self.ship_frame = p["world_frame"], p["ship_frame"]
+        self.crane_frame = p["crane_frame"]
+        self.pacer = Pacer(p["time_scale"], p["output_rate_hz"], p["duration_s"])
 
-        self.scenario = load_scenario(scenario) if scenario else None
-        self.output_period_s = 1.0 / rate
+        self.scenario = load_scenario(p["sea_state_scenario"]) if p["sea_state_scenario"] else None
         self.live = LiveSimulation(
             vessel=self.vessel,
             lift=self._lift({}),
             sea=self._sea({}),
-            ship_yaw_rad=math.radians(self.get_parameter("ship_yaw_deg").value),
+            ship_yaw_rad=math.radians(p["ship_yaw_deg"]),
             response=data.linear_response(),
-            seed=seed,
-            output_period_s=self.output_period_s,
-            blend_time_s=self.get_parameter("blend_time_s").value,
-            n_components=n_components,
-            swing_limit_rad=math.radians(swing_limit),
-            # Faster than real time: synthesise the inputs of up to 1 s (simulated) of chunks together.
-            lookahead=max(1, round(min(1.0, 0.01 * self.time_scale) * rate)),
-            model_kwargs=self._lever_kwargs(lever, data),
+            seed=p["seed"],
+            output_period_s=self.pacer.output_period_s,
+            blend_time_s=p["blend_time_s"],
+            n_components=p["n_components"],
+            swing_limit_rad=math.radians(p["swing_limit_deg"]),
+            lookahead=self.pacer.lookahead,
+            model_kwargs=self._lever_kwargs(p["lever"], data),
         )
         self.next_scenario_s = math.inf
         if self.scenario is not None:
@@ -274,15 +234,14 @@ class Simulator(Node):
         self.pub_sea = self.create_publisher(SeaState, "sea_state/true", LATCHED_QOS)
         self.pub_lift = self.create_publisher(LiftConfigMsg, "lift/config", LATCHED_QOS)
         self.pub_diag = stream(DiagnosticArray, "/diagnostics")
-        self.pub_clock = stream(ClockMsg, "/clock") if self.time_scale != 1.0 else None
+        self.pub_clock = stream(ClockMsg, "/clock") if self.pacer.time_scale != 1.0 else None
         self._messages()
 
         # Stamps (and /clock) = epoch + simulated time.
-        self.epoch_s = self.clock_start_s if self.clock_start_s > 0 else time.time()
-        self.wall_anchor, self.sim_anchor = time.monotonic(), 0.0
-        self.overruns = 0
+        self.pacer.start(p["clock_start_s"] if p["clock_start_s"] > 0 else time.time(), time.monotonic())
         self.waiting = self.wait_for_clock_subscribers > 0
         self.last_divergence = ""
+        self.divergence_logged_s = -math.inf  # time.monotonic() of the last divergence logged
         self.published = 0
         self.finished = Future()  # completed when the loop ends (duration_s reached, or a failure)
         self.loop_error: Exception | None = None
@@ -296,10 +255,11 @@ class Simulator(Node):
         self.done_guard = self.create_guard_condition(self._on_done)
         self.loop = threading.Thread(target=self._run, name="simulation", daemon=True)
         self.loop.start()
+        pacer = self.pacer
         self.get_logger().info(
-            f"{self.vessel.name}: {rate:g} Hz outputs at time_scale {self.time_scale:g}"
+            f"{self.vessel.name}: {pacer.output_rate_hz:g} Hz outputs at time_scale {pacer.time_scale:g}"
             + (f", following scenario {self.scenario.name!r}" if self.scenario else "")
-            + (f", for {self.duration_s:g} s" if self.duration_s else ", endless")
+            + (f", for {pacer.duration_s:g} s" if pacer.duration_s else ", endless")
         )
 
     # ------------------------------------------------------------------------------------ parameters
@@ -405,7 +365,7 @@ class Simulator(Node):
     def _publish_sample(self, sample: Sample) -> None:
         """Fill and publish the streams of one sample; a stream nobody subscribes to is skipped (streams
         are volatile: nobody would ever get those messages)."""
-        stamp = s_to_stamp(self.epoch_s + sample.time_s)
+        stamp = s_to_stamp(self.pacer.stamp_s(sample.time_s))
         outputs = sample.outputs.tolist()
         want_pose = self.pub_pose.get_subscription_count() > 0
         want_twist = self.pub_twist.get_subscription_count() > 0
@@ -439,12 +399,12 @@ class Simulator(Node):
         self.published += 1
 
     def _publish_sea_state(self) -> None:
-        stamp_s = self.epoch_s + self.live.time_s
+        stamp_s = self.pacer.stamp_s(self.live.time_s)
         self.pub_sea.publish(sea_state_msg(self.live.sea, stamp_s, self.world_frame, "simulator"))
 
     def _publish_lift_config(self) -> None:
         config = LiftConfig.of(self.live.lift)
-        self.pub_lift.publish(lift_config_msg(config, self.epoch_s + self.live.time_s, self.ship_frame))
+        self.pub_lift.publish(lift_config_msg(config, self.pacer.stamp_s(self.live.time_s), self.ship_frame))
 
     # -------------------------------------------------------------------------------------- stepping
 
@@ -469,7 +429,8 @@ class Simulator(Node):
             self.done_guard.trigger()
 
     def _advance(self) -> float | None:
-        """Publish every sample that is due; returns how long to sleep [s], or None at the end."""
+        """Publish every sample that is due (the schedule of ``self.pacer``); returns how long to sleep [s],
+        or None at the end."""
         now = time.monotonic()
         if self.waiting:
             if (
@@ -477,16 +438,14 @@ class Simulator(Node):
                 or self.pub_clock.get_subscription_count() >= self.wait_for_clock_subscribers
             ):
                 self.waiting = False
-                self.wall_anchor = now
+                self.pacer.resume(now)
                 self.get_logger().info("starting the simulated clock")
             else:
-                self.m_clock.clock = s_to_stamp(self.epoch_s)
+                self.m_clock.clock = s_to_stamp(self.pacer.stamp_s(0.0))
                 self.pub_clock.publish(self.m_clock)
-                return 0.1
-        target = self.sim_anchor + (now - self.wall_anchor) * self.time_scale
-        end = self.duration_s if self.duration_s > 0 else math.inf
+                return WAIT_POLL_S
         stepped = False
-        while self.live.time_s <= target and self.live.time_s <= end:
+        while self.pacer.step_due(self.live.time_s, now, time.monotonic()):
             if self.live.time_s >= self.next_scenario_s:
                 self._follow_scenario()
                 self._publish_sea_state()
@@ -495,29 +454,22 @@ class Simulator(Node):
             stepped = True
             if sample.diverged:
                 self.last_divergence = f"t = {sample.time_s:.1f} s: {sample.diverged}"
-                self.get_logger().error(
-                    f"divergence {self.live.divergences} ({self.last_divergence}); re-initialised at the "
-                    "static equilibrium",
-                    throttle_duration_sec=1.0,
-                )
-            if time.monotonic() - now > MAX_LAG_S:
-                break
+                # At most once a second; checked here, since rclpy's throttle_duration_sec costs about 1 ms
+                # a call (it looks up the caller), which at 100x capped the real-time factor near 50.
+                wall_s = time.monotonic()
+                if wall_s - self.divergence_logged_s >= DIVERGENCE_LOG_PERIOD_S:
+                    self.divergence_logged_s = wall_s
+                    self.get_logger().error(
+                        f"divergence {self.live.divergences} ({self.last_divergence}); re-initialised at the "
+                        "static equilibrium"
+                    )
         if stepped and self.pub_clock is not None:
-            self.m_clock.clock = s_to_stamp(self.epoch_s + self.live.time_s - self.output_period_s)
+            self.m_clock.clock = s_to_stamp(self.pacer.clock_s(self.live.time_s))
             self.pub_clock.publish(self.m_clock)
-        if self.live.time_s > end:
-            self.get_logger().info(f"simulated {self.duration_s:g} s: done")
+        if self.pacer.finished(self.live.time_s):
+            self.get_logger().info(f"simulated {self.pacer.duration_s:g} s: done")
             return None
-        later = time.monotonic()
-        lag_s = (
-            self.sim_anchor + (later - self.wall_anchor) * self.time_scale - self.live.time_s
-        ) / self.time_scale
-        if lag_s > MAX_LAG_S:  # cannot keep up: drop the backlog (simulated time slips)
-            self.overruns += 1
-            self.wall_anchor, self.sim_anchor = later, self.live.time_s
-            return 0.0
-        due = self.wall_anchor + (self.live.time_s - self.sim_anchor) / self.time_scale
-        return max(due - later, MIN_SLEEP_S if self.time_scale > 1.0 else 0.0)
+        return self.pacer.sleep_s(self.live.time_s, time.monotonic())
 
     def _on_done(self) -> None:
         """Executor thread: the loop ended (end of duration_s, or a failure)."""
@@ -541,10 +493,10 @@ class Simulator(Node):
         sea = self.live.sea
         values = {
             "sim_time_s": self.live.time_s,
-            "time_scale": self.time_scale,
+            "time_scale": self.pacer.time_scale,
             "real_time_factor": self.rtf,
             "cpu_fraction_of_a_core": self.cpu_fraction,
-            "overruns": self.overruns,
+            "overruns": self.pacer.overruns,
             "divergences": self.live.divergences,
             "last_divergence": self.last_divergence or "none",
             "samples_published": self.published,
@@ -559,11 +511,9 @@ class Simulator(Node):
             level, message = WARN, f"waiting for {self.wait_for_clock_subscribers} /clock subscriber(s)"
         elif self.live.divergences:
             level, message = ERROR, f"{self.live.divergences} divergence(s), last at {self.last_divergence}"
-        elif self.overruns:
-            level, message = (
-                WARN,
-                f"{self.overruns} overrun(s): real-time factor {self.rtf:.3g} of {self.time_scale:g}",
-            )
+        elif self.pacer.overruns:
+            rtf = f"real-time factor {self.rtf:.3g} of {self.pacer.time_scale:g}"
+            level, message = WARN, f"{self.pacer.overruns} overrun(s): {rtf}"
         else:
             level, message = OK, f"running at {self.rtf:.3g}x real time"
         self.pub_diag.publish(diagnostic_array(self, [diagnostic_status(self, level, message, values)]))
