@@ -124,7 +124,7 @@ CASES = [
 
 def test_advisor_over_dds(table_file: str) -> None:
     """One advisor (heartbeat 60 s, so that every advice answers something we did; heading window 0: the
-    heading is the yaw of the pose at the estimate's stamp):
+    heading is the yaw of the pose at the estimate's stamp; a table function that does not exist):
 
     1. the decisions for the table of cases, each from an estimate published over DDS;
     2. a late subscriber gets the latched advice at once;
@@ -135,15 +135,14 @@ def test_advisor_over_dds(table_file: str) -> None:
     latched, sensor, stream = qos()
     names = {CapabilityAdvice.UNKNOWN: "UNKNOWN", CapabilityAdvice.GO: "GO", CapabilityAdvice.NO_GO: "NO_GO"}
     received: list[Any] = []
+    args = ["-p", f"table_file:={table_file}", "-p", "publish_period_s:=60.0", "-p", "heading_window_s:=0."]
+    args += ["-p", "table_function:=hooksim_no_such_module:capability_table"]
     with ros_node("advisor_test") as ros:
         ros.node.create_subscription(CapabilityAdvice, "advice", received.append, latched)
         estimates = ros.node.create_publisher(SeaState, "sea_state/estimate", stream)
         poses = ros.node.create_publisher(PoseStamped, "ship/pose", stream)
         configs = ros.node.create_publisher(LiftConfig, "lift/config", latched)
-        with node_child(
-            ADVISOR,
-            ["-p", f"table_file:={table_file}", "-p", "publish_period_s:=60.0", "-p", "heading_window_s:=0."],
-        ) as child:
+        with node_child(ADVISOR, args) as child:
             # The advisor publishes at once: no estimate yet.
             assert ros.spin_until(lambda: bool(received), 20), child.describe()
             assert received[0].status == CapabilityAdvice.UNKNOWN
@@ -188,14 +187,14 @@ def test_advisor_over_dds(table_file: str) -> None:
             assert ros.spin_until(lambda: bool(late), 5), child.describe()
             assert late[0].reason == received[-1].reason and len(late) == 1
 
-            # 3. A lift configuration without a table: the advisor cannot compute one (no analysis function
-            # yet, or one that does not exist) and says so; not GO.  Then the table's lift again.
+            # 3. A lift configuration without a table: the advisor cannot compute one (its table function
+            # does not exist) and says so; not GO.  Then the table's lift again.
             late.clear()
             configs.publish(lift_config(20.0))
             assert ros.spin_until(lambda: any("rope 20.0 m" in m.reason for m in late), 10), child.describe()
             advice = next(m for m in late if "rope 20.0 m" in m.reason)
             assert advice.status == CapabilityAdvice.UNKNOWN
-            assert "none can be computed" in advice.reason or "computing" in advice.reason
+            assert "none can be computed" in advice.reason and "hooksim_no_such_module" in advice.reason
             late.clear()
             configs.publish(lift_config(31.0))
             assert ros.spin_until(lambda: any("rope" not in m.reason for m in late), 10), child.describe()
