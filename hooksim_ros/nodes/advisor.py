@@ -138,7 +138,7 @@ def parameter_table() -> tuple[ParameterSpec, ...]:
             read_only=True,
         ),
         spec("heading_step_deg", 1.0, "grid of the best-heading search [deg]", 0.1, 45.0),
-        spec("publish_period_s", 1.0, "advice heartbeat (wall clock) [s]", 0.05, 60.0),
+        spec("publish_period_s", 1.0, "advice heartbeat (wall clock) [s]", 0.05, 60.0, read_only=True),
         spec("frame_id", WORLD_FRAME, "ENU frame of the headings", read_only=True),
     )
 
