@@ -29,6 +29,7 @@ import os
 from collections import deque
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Generic, TypeVar
 
 import numpy as np
 
@@ -38,6 +39,7 @@ from hooksim_core.waves.sea_state import ONBOARD_GAMMA, ONBOARD_SPREADING_EXPONE
 
 REQUIRED_COLUMNS = ("time_s", "hs_m", "tp_s", "direction_from_enu_deg")
 OPTIONAL_COLUMNS = ("spreading_exponent", "jonswap_gamma")
+T = TypeVar("T")
 
 # The built-in demo: two hours in which a wind sea from the south-south-east builds up from 0.8 m to 3.0 m
 # and lengthens from Tp 7 to 9.6 s, veering a little.  For a ship heading East (yaw 0) the waves meet it
@@ -224,8 +226,8 @@ class RadarModel:
         return replace(true, hs_m=max(hs, 0.0), tp_s=max(tp, 0.1), direction_from_rad=wrap_pi(direction))
 
 
-class DelayLine:
-    """Holds values for ``latency_s`` before they come out (first in, first out).
+class DelayLine(Generic[T]):
+    """Holds values (of type T) for ``latency_s`` before they come out (first in, first out).
 
     ``push(t, value)`` at time t; ``pop_due(now)`` returns the (t, value) pairs with t + latency <= now.
     """
@@ -234,15 +236,15 @@ class DelayLine:
         if not (math.isfinite(latency_s) and latency_s >= 0.0):
             raise InputError(f"latency must be finite and >= 0 s, got {latency_s!r}")
         self.latency_s = float(latency_s)
-        self._queue: deque[tuple[float, object]] = deque()
+        self._queue: deque[tuple[float, T]] = deque()
 
     def __len__(self) -> int:
         return len(self._queue)
 
-    def push(self, t_s: float, value: object) -> None:
+    def push(self, t_s: float, value: T) -> None:
         self._queue.append((t_s, value))
 
-    def pop_due(self, now_s: float) -> list[tuple[float, object]]:
+    def pop_due(self, now_s: float) -> list[tuple[float, T]]:
         out = []
         while self._queue and self._queue[0][0] + self.latency_s <= now_s:
             out.append(self._queue.popleft())

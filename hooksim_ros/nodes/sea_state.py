@@ -98,7 +98,7 @@ class SeaStateSource(Node):
 
         self.scenario = load_scenario(scenario_name) if self.source == "scenario" else None
         self.radar = self._radar_model({})
-        self.delay = DelayLine(latency)
+        self.delay: DelayLine[EarthSeaState] = DelayLine(latency)
         self.rng = np.random.default_rng(seed)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
@@ -130,7 +130,9 @@ class SeaStateSource(Node):
         changes = {p.name: p.value for p in parameters}
         try:
             radar = self._radar_model(changes)
-            delay = DelayLine(changes["latency_s"]) if "latency_s" in changes else None
+            delay: DelayLine[EarthSeaState] | None = None
+            if "latency_s" in changes:
+                delay = DelayLine(changes["latency_s"])
         except InputError as exc:
             return rejected(str(exc))
         self.radar = radar
