@@ -17,6 +17,8 @@ if TYPE_CHECKING:
     from hooksim_core.case_study import VesselData
     from hooksim_core.model.description import Lift
     from hooksim_core.model.dynamics import CoupledModel
+    from hooksim_core.progress import ProgressBar
+    from hooksim_core.waves.seaway import SeaState
 
 
 def number_list(text: str, wrap_360: bool = False) -> list[float]:
@@ -52,13 +54,13 @@ def _model(args: argparse.Namespace, data: VesselData, lift: Lift) -> CoupledMod
     return analysis_model(data.vessel, lift, data.hull() if args.lever == "waves" else None)
 
 
-def _progress(label: str, quiet: bool):
+def _progress(label: str, quiet: bool) -> ProgressBar:
     from hooksim_core.progress import ProgressBar
 
     return ProgressBar(label, enabled=not quiet)
 
 
-def _sea_state(hs: float, tp: float, heading_deg: float, args):
+def _sea_state(hs: float, tp: float, heading_deg: float, args: argparse.Namespace) -> SeaState:
     from hooksim_core.waves.seaway import SeaState
 
     spreading = None if args.spreading <= 0 else args.spreading
@@ -91,37 +93,41 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         progress=bar,
     )
     bar.close()
+    pooled = pooled_summary(run.stats)
     result = {
         "seeds": [dict(seed=i, **realisation_summary(s)) for i, s in enumerate(run.stats)],
-        "pooled": pooled_summary(run.stats),
+        "pooled": pooled,
         "divergence": run.divergence,
         "simulated_s": run.simulated_s,
         "wall_s": time.perf_counter() - start,
     }
-    if args.out:
-        if args.out.endswith(".csv"):
-            with open(args.out, "w", newline="") as handle:
-                writer = csv.writer(handle)
-                writer.writerow(("time_s", "wave_elevation_m") + OUTPUT_CHANNELS)
-                for t, e, row in zip(run.time_s, run.elevation_m[0], run.outputs[0], strict=True):
-                    writer.writerow([f"{t:.2f}", f"{e:.6g}"] + [f"{v:.9g}" for v in row])
-        else:
-            np.savez_compressed(
-                args.out,
-                time_s=run.time_s,
-                outputs=run.outputs,
-                elevation_m=run.elevation_m,
-                channels=np.array(OUTPUT_CHANNELS),
-            )
-    if args.plot:
-        from hooksim_core.analyses.plots import plot_time_series
+    if record:
+        time_s, outputs, elevation_m = run.time_s, run.outputs, run.elevation_m
+        assert time_s is not None and outputs is not None and elevation_m is not None  # record=True
+        if args.out:
+            if args.out.endswith(".csv"):
+                with open(args.out, "w", newline="") as handle:
+                    writer = csv.writer(handle)
+                    writer.writerow(("time_s", "wave_elevation_m") + OUTPUT_CHANNELS)
+                    for t, e, row in zip(time_s, elevation_m[0], outputs[0], strict=True):
+                        writer.writerow([f"{t:.2f}", f"{e:.6g}"] + [f"{v:.9g}" for v in row])
+            else:
+                np.savez_compressed(
+                    args.out,
+                    time_s=time_s,
+                    outputs=outputs,
+                    elevation_m=elevation_m,
+                    channels=np.array(OUTPUT_CHANNELS),
+                )
+        if args.plot:
+            from hooksim_core.analyses.plots import plot_time_series
 
-        title = f"Hs {args.hs:g} m, Tp {args.tp:g} s, encounter angle {args.heading_deg:g} deg (seed 0)"
-        plot_time_series(args.plot, run.time_s, run.outputs[0], title)
+            title = f"Hs {args.hs:g} m, Tp {args.tp:g} s, encounter angle {args.heading_deg:g} deg (seed 0)"
+            plot_time_series(args.plot, time_s, outputs[0], title)
     if args.json:
         print_json(result)
     else:
-        p = result["pooled"]
+        p = pooled
         print(
             f"{args.seeds} x {args.duration:g} s in {result['wall_s']:.2f} s: load-velocity RMS relative "
             f"{p['rms_velocity_relative_m_s']:.3f} m/s, absolute {p['rms_velocity_absolute_m_s']:.3f} m/s; "

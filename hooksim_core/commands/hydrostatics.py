@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
 from hooksim_core.cli import finite_float, positive_float, print_json
 from hooksim_core.errors import InputError
+
+if TYPE_CHECKING:  # numpy is imported when the command runs
+    import numpy.typing as npt
 
 
 def _plot(path: str, summary: dict, vessel_name: str) -> None:
@@ -76,7 +80,7 @@ def cmd_hydrostatics(args: argparse.Namespace) -> int:
     )
     deck = curve.deck_edge_immersion_rad
 
-    def r(values, digits=4):
+    def r(values: npt.ArrayLike, digits: int = 4) -> list[float]:
         return [round(float(v), digits) + 0.0 for v in np.asarray(values)]
 
     summary = {

@@ -5,11 +5,16 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.cli import positive_float, print_json
 from hooksim_core.errors import InputError
+
+if TYPE_CHECKING:
+    from hooksim_core.waves.seaway import SeaState
 
 _SPECTRUM_NAMES = {"jonswap": "jonswap", "pierson-moskowitz": "pierson_moskowitz", "pm": "pierson_moskowitz"}
 
@@ -22,7 +27,7 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
-def _sea_state(args: argparse.Namespace):
+def _sea_state(args: argparse.Namespace) -> SeaState:
     from hooksim_core.waves.seaway import SeaState
 
     spectrum = _SPECTRUM_NAMES[args.spectrum]
@@ -59,7 +64,15 @@ def _stats(elevation: np.ndarray, sample_dt_s: float, segment_s: float, hs_targe
     return per, pooled, (omega, density)
 
 
-def _plot(path: str, sea, omega, density, lo: float, hi: float, segment_s: float) -> None:
+def _plot(
+    path: str,
+    sea: SeaState,
+    omega: npt.NDArray[np.float64],
+    density: npt.NDArray[np.float64],
+    lo: float,
+    hi: float,
+    segment_s: float,
+) -> None:
     from hooksim_core.analyses.plots import pyplot, save_figure
 
     plt = pyplot()
