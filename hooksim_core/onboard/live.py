@@ -24,9 +24,12 @@ Frames: the core's earth frame E has x along the ship's mean heading; the world 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
@@ -62,17 +65,20 @@ from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.linear_response import LinearResponse
 from hooksim_core.waves.sea_state import EarthSeaState
 
+if TYPE_CHECKING:  # imported when the first realisation is made
+    from hooksim_core.waves.synthesis import StreamingSynthesis
+
 
 @dataclass
 class _Layer:
     """One realisation in the blend: weight = base * (sin or cos of pi/2 tau), tau = (t - t0) / T."""
 
-    synthesis: object | None  # StreamingSynthesis, or None for calm water
+    synthesis: StreamingSynthesis | None  # None for calm water
     base: float
     kind: str  # "in", "out" or "steady"
     t0: float
 
-    def weight(self, t: np.ndarray, blend_s: float) -> np.ndarray:
+    def weight(self, t: npt.NDArray[np.float64], blend_s: float) -> npt.NDArray[np.float64]:
         if self.kind == "steady":
             return np.full_like(t, self.base)
         tau = np.clip((t - self.t0) / blend_s, 0.0, 1.0) if blend_s > 0 else np.ones_like(t)
@@ -99,8 +105,8 @@ class Sample:
     """
 
     time_s: float
-    outputs: np.ndarray
-    inputs: np.ndarray
+    outputs: npt.NDArray[np.float64]
+    inputs: npt.NDArray[np.float64]
     ship_yaw_rad: float
     yaw_rate_rad_s: float
     diverged: str = ""
@@ -133,7 +139,7 @@ class LiveSimulation:
         Load swing |alpha|, |beta| beyond which the integration counts as diverged [rad].
     lookahead : int
         Chunks whose inputs are synthesised together (1 in real time; more when running faster).
-    model_kwargs : dict
+    model_kwargs : mapping
         More arguments of ``dynamics.build_model``: the righting-lever table in the equivalent wave
         (``hydrostatics.LeverTable.model_kwargs()``, as ``analysis.analysis_model`` uses); empty = the
         calm-water GZ curve.
@@ -151,7 +157,7 @@ class LiveSimulation:
     n_components: int | None = None
     swing_limit_rad: float = DEFAULT_SWING_LIMIT_RAD
     lookahead: int = 1
-    model_kwargs: dict = field(default_factory=dict)
+    model_kwargs: Mapping[str, Any] = field(default_factory=dict)
     time_s: float = 0.0
     divergences: int = 0
     model: CoupledModel = field(init=False)
@@ -161,7 +167,7 @@ class LiveSimulation:
     _yaw_from: float = field(init=False, default=0.0)
     _yaw_t0: float = field(init=False, default=-math.inf)
     _steps: int = field(init=False, default=0)  # time_s = _steps * output_period_s (no drift)
-    _buffer: np.ndarray | None = field(init=False, default=None, repr=False)
+    _buffer: npt.NDArray[np.float64] | None = field(init=False, default=None, repr=False)
     _buffer_first: int = field(init=False, default=0)
     _buffer_chunks: int = field(init=False, default=0)
 
@@ -182,17 +188,18 @@ class LiveSimulation:
     def _build(self, lift: Lift) -> CoupledModel:
         return build_model(self.vessel, lift, swing_limit_rad=self.swing_limit_rad, **self.model_kwargs)
 
-    def _synthesis(self, sea: EarthSeaState, yaw: float):
+    def _synthesis(self, sea: EarthSeaState, yaw: float) -> StreamingSynthesis | None:
         sea_state = sea.ship_frame(yaw)
         realisation = self._next_realisation
         self._next_realisation += 1
         if sea_state is None:
             return None
+        from hooksim_core.waves.seaway import DEFAULT_STREAMING_COMPONENTS
         from hooksim_core.waves.synthesis import StreamingSynthesis
 
-        kwargs = {} if self.n_components is None else {"n_components": int(self.n_components)}
+        n_components = DEFAULT_STREAMING_COMPONENTS if self.n_components is None else int(self.n_components)
         return StreamingSynthesis.from_sea_state(
-            self.response, sea_state, self.vessel.length_pp_m, int(self.seed), [realisation], **kwargs
+            self.response, sea_state, self.vessel.length_pp_m, int(self.seed), [realisation], n_components
         )
 
     def _reset_state(self) -> None:
@@ -241,7 +248,7 @@ class LiveSimulation:
 
     # ----------------------------------------------------------------------------------------- stepping
 
-    def inputs_at(self, times_s: np.ndarray) -> np.ndarray:
+    def inputs_at(self, times_s: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Integrator inputs at ``times_s``, shape (n, N_INPUTS, 1), from the blended layers."""
         from hooksim_core.waves.synthesis import N_SIGNALS, inputs_from_signals
 
@@ -258,7 +265,7 @@ class LiveSimulation:
         inputs, _ = inputs_from_signals(signals, self.vessel.length_pp_m, elevation=False, threads=1)
         return inputs
 
-    def _chunk_inputs(self) -> np.ndarray:
+    def _chunk_inputs(self) -> npt.NDArray[np.float64]:
         """The inputs of the chunk starting at ``self.time_s``, shape (2 n_steps + 1, N_INPUTS, 1).
 
         Synthesised ``lookahead`` chunks at a time (one call per layer for all their stage times, which
@@ -281,6 +288,7 @@ class LiveSimulation:
         outputs = integrate(
             self.model, inputs, self.dt_s, self.state, record=True, output_every=self.n_steps, threads=1
         )
+        assert outputs is not None  # record=True
         yaw, rate = self.yaw_at(t0)
         sample = Sample(t0, outputs[0, 0].copy(), inputs[0, :, 0].copy(), yaw, rate)
         self._steps += 1
@@ -305,12 +313,12 @@ class LiveSimulation:
 # ------------------------------------------------------------------------------- frames for ROS messages
 
 
-def rz(psi: float) -> np.ndarray:
+def rz(psi: float) -> npt.NDArray[np.float64]:
     c, s = math.cos(psi), math.sin(psi)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def attitude_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
+def attitude_matrix(phi: float, theta: float, psi: float) -> npt.NDArray[np.float64]:
     """R = Rz(psi) Ry(theta) Rx(phi): base_link axes in the world frame (docs/conventions.md)."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
@@ -402,7 +410,7 @@ def ship_kinematics(sample: Sample) -> ShipKinematics:
     )
 
 
-def load_world(sample: Sample) -> tuple[np.ndarray, np.ndarray]:
+def load_world(sample: Sample) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Load position [m] and velocity [m/s] in the world frame (ENU)."""
     to_world = rz(sample.ship_yaw_rad)
     o = sample.outputs
