@@ -11,7 +11,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from hooksim_ros.bag.layout import NS_PER_S, BagError
+from hooksim_ros.bag.layout import MESSAGE_ENCODING, NS_PER_S, SCHEMA_ENCODING, BagError
 from hooksim_ros.bag.reader import BagMessage, open_bag
 
 
@@ -82,10 +82,10 @@ def export_csv(
         raise BagError(f"{bag.path} has no topic {topic!r} (topics: {known})")
     channel = channels[0]
     schema = next((s for s in bag.state.schemas.values() if s.name == channel.type_name), None)
-    if schema is None or schema.encoding != "ros2msg" or channel.message_encoding != "cdr":
+    if schema is None or schema.encoding != SCHEMA_ENCODING or channel.message_encoding != MESSAGE_ENCODING:
         raise BagError(f"{topic}: only ros2msg schemas with cdr messages can be exported")
     try:
-        decode = DecoderFactory().decoder_for("cdr", schema)
+        decode = DecoderFactory().decoder_for(MESSAGE_ENCODING, schema)
     except Exception as exc:  # mcap_ros2 raises several kinds on a bad schema
         raise BagError(f"{topic}: the schema of {schema.name} in the bag does not parse: {exc}") from None
     assert decode is not None

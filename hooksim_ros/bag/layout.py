@@ -28,6 +28,8 @@ import struct
 from hooksim_core.errors import HooksimError
 
 ROS_DISTRO = "jazzy"
+SCHEMA_ENCODING = "ros2msg"  # a Schema's data: the concatenated .msg definitions
+MESSAGE_ENCODING = "cdr"  # a Channel's messages: serialised as rclpy publishes them
 ROSBAG2_METADATA_VERSION = 9  # Jazzy: QoS policies as strings
 DEFAULT_CHUNK_SIZE = 1024 * 1024  # [bytes] uncompressed; rosbag2's MCAP default is 768 KiB
 MCAP_MAGIC = b"\x89MCAP0\r\n"

@@ -28,7 +28,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from hooksim_core.errors import HooksimError
-from hooksim_ros.bag.layout import NS_PER_S
+from hooksim_ros.bag.layout import MESSAGE_ENCODING, NS_PER_S
 from hooksim_ros.bag.qos import INFINITE_DURATION_NS, duration_from_yaml
 from hooksim_ros.bag.reader import BagFile, BagMessage, open_bag
 from hooksim_ros.bag.recorder import CLOCK_TOPIC, normalize_topic
@@ -132,7 +132,7 @@ class PlayerNode(Node):
                     "hooksim replay: warning: the bag's own /clock is not played (--clock publishes one)"
                 )
                 continue
-            if channel.message_encoding != "cdr" or not channel.type_name:
+            if channel.message_encoding != MESSAGE_ENCODING or not channel.type_name:
                 self._log(f"hooksim replay: warning: skipping {channel.topic}: not a ROS 2 (cdr) topic")
                 continue
             try:

@@ -155,7 +155,6 @@ class RecorderNode(Node):
         self._sources: list[tuple[Any, int, bool, bool]] = []  # (subscription, channel, stamped, is /clock)
         self._skipped: set[str] = set()
         self._warned_types: set[str] = set()
-        self._requested_time_source = time_source
         self._mode: str | None = None if time_source == "auto" else time_source
         # Sim time: the middleware receive times [ns, wall clock] and values [ns] of the /clock messages, in
         # the order received; a message is logged at the value of the last /clock received before it.
@@ -178,10 +177,6 @@ class RecorderNode(Node):
         self.discover()
 
     # -- topics -------------------------------------------------------------------------------------------
-
-    @property
-    def recorded_topics(self) -> list[str]:
-        return sorted(self._recorded)
 
     @property
     def time_mode(self) -> str | None:

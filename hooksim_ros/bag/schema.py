@@ -46,8 +46,6 @@ PRIMITIVE_TYPES = frozenset(
     }
 )
 ROS2MSG_DELIMITER = "=" * 80
-SCHEMA_ENCODING = "ros2msg"
-MESSAGE_ENCODING = "cdr"
 
 _TYPE_NAME = re.compile(r"^([A-Za-z][A-Za-z0-9_]*)/(?:(msg)/)?([A-Za-z][A-Za-z0-9_]*)$")
 

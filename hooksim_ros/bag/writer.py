@@ -9,7 +9,14 @@ from pathlib import Path
 from typing import Any
 
 from hooksim_core import __version__ as HOOKSIM_VERSION
-from hooksim_ros.bag.layout import DEFAULT_CHUNK_SIZE, ROS_DISTRO, ROSBAG2_METADATA_VERSION, BagError
+from hooksim_ros.bag.layout import (
+    DEFAULT_CHUNK_SIZE,
+    MESSAGE_ENCODING,
+    ROS_DISTRO,
+    ROSBAG2_METADATA_VERSION,
+    SCHEMA_ENCODING,
+    BagError,
+)
 from hooksim_ros.bag.qos import parse_qos_profiles, qos_profiles_yaml
 
 
@@ -207,15 +214,12 @@ class BagWriter:
         """Add a ROS 2 topic (one schema per type, one channel per topic); returns its channel id."""
         if topic in self._channel_by_topic:
             return self._channel_by_topic[topic]
-        schema_id = self.register_schema(type_name, "ros2msg", definition.encode("utf-8"))
+        schema_id = self.register_schema(type_name, SCHEMA_ENCODING, definition.encode("utf-8"))
         metadata = {
             "offered_qos_profiles": qos_profiles_yaml(offered_qos_profiles),
             "topic_type_hash": type_hash or "",
         }
-        return self.register_channel(topic, "cdr", schema_id, metadata, type_name)
-
-    def channel_for(self, topic: str) -> int | None:
-        return self._channel_by_topic.get(topic)
+        return self.register_channel(topic, MESSAGE_ENCODING, schema_id, metadata, type_name)
 
     # -- data ---------------------------------------------------------------------------------------------
 
@@ -245,11 +249,6 @@ class BagWriter:
     @property
     def message_count(self) -> int:
         return sum(c.count for c in self.channels.values())
-
-    @property
-    def unflushed(self) -> int:
-        """Messages added since the last chunk was written."""
-        return self._unflushed
 
     def flush(self) -> None:
         """Compress and write the chunk in progress now (nothing if it holds no message)."""
