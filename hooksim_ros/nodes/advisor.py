@@ -29,14 +29,18 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from hooksim_msgs.msg import CapabilityAdvice, SeaState
 from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from hooksim_core import case_study
 from hooksim_core.analyses.capability_table import read_capability_table
@@ -90,7 +94,7 @@ class TableJob:
     wall_s: float = math.nan
 
 
-def resolve_function(spec: str):
+def resolve_function(spec: str) -> Callable[..., object]:
     """``"package.module:function"`` -> the function; raises HooksimError saying what is missing."""
     module_name, sep, attr = spec.partition(":")
     if not sep or not module_name or not attr:
@@ -195,12 +199,12 @@ class CapabilityAdvisor(Node):
 
     # ------------------------------------------------------------------------------------ parameters
 
-    def _settings(self, changes: dict) -> AdvisorSettings:
+    def _settings(self, changes: dict[str, Any]) -> AdvisorSettings:
         names = ("stale_after_s", "hysteresis_m", "alpha_factor", "heading_step_deg")
         values = {n: float(changes[n] if n in changes else self.get_parameter(n).value) for n in names}
         return AdvisorSettings(**values)
 
-    def _on_set_parameters(self, parameters):
+    def _on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
         changes = {p.name: p.value for p in parameters}
         try:
             settings = self._settings(changes)

@@ -14,12 +14,15 @@ from __future__ import annotations
 
 import math
 import sys
+from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from hooksim_msgs.msg import SeaState
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from hooksim_core.errors import InputError
 from hooksim_core.onboard.sea_state_source import DelayLine, RadarModel, load_scenario
@@ -119,14 +122,14 @@ class SeaStateSource(Node):
 
     # ------------------------------------------------------------------------------------ parameters
 
-    def _radar_model(self, changes: dict) -> RadarModel:
+    def _radar_model(self, changes: dict[str, Any]) -> RadarModel:
         fields = {}
         for name, (field, factor) in RADAR_PARAMETERS.items():
             value = changes[name] if name in changes else self.get_parameter(name).value
             fields[field] = float(value) * factor
         return RadarModel(**fields)
 
-    def _on_set_parameters(self, parameters):
+    def _on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
         changes = {p.name: p.value for p in parameters}
         try:
             radar = self._radar_model(changes)
@@ -155,13 +158,13 @@ class SeaStateSource(Node):
         now = now_s(self)
         if now <= 0.0:  # use_sim_time and no /clock yet
             return
-        if self.started_at_s is None:
+        if self.started_at_s is None or self.next_due_s is None:  # both None until the first poll
             self.started_at_s = self.next_due_s = now
         if now >= self.next_due_s:
             # Skip estimates that were missed (the clock jumped); the next is one period after this one.
             periods = math.floor((now - self.next_due_s) / self.period_s) + 1
             self.next_due_s += periods * self.period_s
-            self._measure(now)
+            self._measure(now, now - self.started_at_s + self.scenario_start_s)
         for stamp, value in self.delay.pop_due(now):
             self.publisher.publish(sea_state_msg(value, stamp, self.frame_id, self._source_name()))
             self.published += 1
@@ -169,9 +172,9 @@ class SeaStateSource(Node):
     def _source_name(self) -> str:
         return f"wave_radar({'scenario ' + self.scenario.name if self.scenario else 'sea_state/true'})"
 
-    def _measure(self, now: float) -> None:
+    def _measure(self, now: float, scenario_time_s: float) -> None:
         if self.scenario is not None:
-            true = self.scenario.at(now - self.started_at_s + self.scenario_start_s)
+            true = self.scenario.at(scenario_time_s)
         elif self.true_value is not None:
             true = self.true_value
         else:  # nothing on sea_state/true yet: the diagnostics say so

@@ -29,14 +29,19 @@ import math
 import sys
 import threading
 import time
+from collections.abc import Mapping
+from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
 from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
 from hooksim_msgs.msg import LoadState, SeaState
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu
@@ -47,7 +52,7 @@ from hooksim_core.io.toml import check_lift_fits_vessel
 from hooksim_core.model.description import Lift, LiftConfig
 from hooksim_core.onboard.live import LiveSimulation, Sample, load_world, ship_kinematics
 from hooksim_core.onboard.pacing import Pacer
-from hooksim_core.onboard.sea_state_source import load_scenario
+from hooksim_core.onboard.sea_state_source import Scenario, load_scenario
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.sea_state import (
     LONG_CRESTED_SPREADING_EXPONENT,
@@ -212,7 +217,7 @@ class Simulator(Node):
         self.next_scenario_s = math.inf
         if self.scenario is not None:
             self.live.blend_time_s, blend = 0.0, self.live.blend_time_s
-            self._follow_scenario()
+            self._follow_scenario(self.scenario)
             self.live.blend_time_s = blend
         self.lock = threading.Lock()  # the loop thread and the parameter callbacks share self.live
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -222,7 +227,7 @@ class Simulator(Node):
         # subscriber asking for an incompatible QoS is told so on its own side.
         quiet = PublisherEventCallbacks(use_default_callbacks=False)
 
-        def stream(kind, topic: str):
+        def stream(kind: type, topic: str) -> Publisher:
             return self.create_publisher(kind, topic, STREAM_QOS, event_callbacks=quiet)
 
         self.pub_pose = stream(PoseStamped, "ship/pose")
@@ -264,7 +269,7 @@ class Simulator(Node):
 
     # ------------------------------------------------------------------------------------ parameters
 
-    def _lever_kwargs(self, lever: str, data: VesselData) -> dict:
+    def _lever_kwargs(self, lever: str, data: VesselData) -> Mapping[str, Any]:
         """build_model arguments for the righting lever (the choice of ``hooksim simulate --lever``)."""
         if lever not in ("waves", "calm"):
             raise InputError(f"parameter lever must be 'waves' or 'calm', got {lever!r}")
@@ -281,10 +286,10 @@ class Simulator(Node):
             return {}
         return cached_lever_table(hull, self.vessel).model_kwargs()
 
-    def _value(self, name: str, changes: dict):
+    def _value(self, name: str, changes: dict[str, Any]) -> Any:
         return changes[name] if name in changes else self.get_parameter(name).value
 
-    def _sea(self, changes: dict) -> EarthSeaState:
+    def _sea(self, changes: dict[str, Any]) -> EarthSeaState:
         return EarthSeaState(
             hs_m=float(self._value("hs_m", changes)),
             tp_s=float(self._value("tp_s", changes)),
@@ -293,7 +298,7 @@ class Simulator(Node):
             gamma=float(self._value("jonswap_gamma", changes)),
         )
 
-    def _lift(self, changes: dict) -> Lift:
+    def _lift(self, changes: dict[str, Any]) -> Lift:
         tip = list(self._value("crane_tip_ship_m", changes))
         if len(tip) != 3 or not all(finite(v) for v in tip):
             raise InputError(f"crane_tip_ship_m must be 3 finite numbers [m], got {tip}")
@@ -308,11 +313,11 @@ class Simulator(Node):
         check_lift_fits_vessel(lift, self.vessel, "parameters", None)
         return lift
 
-    def _on_set_parameters(self, parameters):
+    def _on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
         with self.lock:
             return self._set_parameters(parameters)
 
-    def _set_parameters(self, parameters):
+    def _set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
         changes = {p.name: p.value for p in parameters}
         try:
             lift = self._lift(changes) if any(n in changes for n in LIFT_PARAMETERS) else None
@@ -342,9 +347,9 @@ class Simulator(Node):
             )
         return accepted()
 
-    def _follow_scenario(self) -> None:
+    def _follow_scenario(self, scenario: Scenario) -> None:
         try:
-            self.live.set_sea(self.scenario.at(self.live.time_s))
+            self.live.set_sea(scenario.at(self.live.time_s))
         except HooksimError as exc:
             self.get_logger().error(f"scenario at t = {self.live.time_s:.0f} s: {exc}; keeping the sea state")
         self.next_scenario_s = self.live.time_s + self.scenario_update_s
@@ -446,8 +451,8 @@ class Simulator(Node):
                 return WAIT_POLL_S
         stepped = False
         while self.pacer.step_due(self.live.time_s, now, time.monotonic()):
-            if self.live.time_s >= self.next_scenario_s:
-                self._follow_scenario()
+            if self.scenario is not None and self.live.time_s >= self.next_scenario_s:
+                self._follow_scenario(self.scenario)
                 self._publish_sea_state()
             sample = self.live.step()
             self._publish_sample(sample)
