@@ -40,7 +40,7 @@ help:
 	@echo "make test    set up (the first time takes minutes: see README.md), lint, run the tests"
 	@echo "make demo    set up, then run .venv/bin/hooksim demo"
 	@echo "make bench   set up, then run benchmarks/*.py one after another"
-	@echo "make lint    ruff check + ruff format --check"
+	@echo "make lint    ruff check + ruff format --check + mypy"
 	@echo "make format  ruff format + ruff check --fix"
 	@echo "make clean   remove build/ and .venv/"
 
@@ -48,6 +48,7 @@ help:
 test: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
 # Set up, then run the demo.
@@ -60,10 +61,11 @@ bench: setup
 	if [ $${#files[@]} -eq 0 ]; then echo "make bench: no benchmarks/*.py yet"; fi; \
 	for f in "$${files[@]}"; do echo "== $$f"; $(VPY) "$$f" || exit 1; done
 
-# Lint and check the formatting (changes nothing).
+# Lint, check the formatting and the types (changes nothing).
 lint: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 # Reformat the code and apply ruff's safe fixes.
 format: setup
