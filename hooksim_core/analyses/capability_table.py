@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError, read_text
 from hooksim_core.model.description import LiftConfig
@@ -58,9 +59,9 @@ class CapabilityTable:
     """
 
     criteria: tuple[tuple[str, float], ...]
-    peak_period_s: np.ndarray
-    encounter_angle_rad: np.ndarray
-    limiting_hs_m: np.ndarray
+    peak_period_s: npt.NDArray[np.float64]
+    encounter_angle_rad: npt.NDArray[np.float64]
+    limiting_hs_m: npt.NDArray[np.float64]
     notes: tuple = ()
     vessel: str = ""
     lift: str = ""
@@ -81,7 +82,7 @@ class CapabilityTable:
         if mu[0] < 0 or mu[-1] >= 2 * math.pi:
             raise InputError("capability table: encounter angles must lie in [0, 360) deg")
 
-    def hs_limits(self, peak_period_s: float, encounter_angle_rad: float) -> np.ndarray | None:
+    def hs_limits(self, peak_period_s: float, encounter_angle_rad: float) -> npt.NDArray[np.float64] | None:
         """Limiting Hs [m] per criterion at one (Tp, mu), shape (n_criteria,).
 
         Linear in Tp, linear and periodic in mu (the angles are taken as covering the full circle).

@@ -14,6 +14,7 @@ import time
 from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.cli import finite_float, positive_float, print_json
 from hooksim_core.errors import InputError
@@ -59,7 +60,7 @@ def _dry_radii(args: argparse.Namespace) -> tuple[float, float, float]:
     return float(radii[0]), float(radii[1]), float(radii[2])
 
 
-def _mass_matrix(args: argparse.Namespace, vessel: Vessel) -> np.ndarray:
+def _mass_matrix(args: argparse.Namespace, vessel: Vessel) -> npt.NDArray[np.float64]:
     from hooksim_core.hydro.database import rigid_body_mass_matrix
 
     return rigid_body_mass_matrix(

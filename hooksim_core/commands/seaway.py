@@ -41,7 +41,9 @@ def _sea_state(args: argparse.Namespace) -> SeaState:
     return SeaState(args.hs, args.tp, heading, args.spreading, args.gamma, spectrum, args.spreading_function)
 
 
-def _stats(elevation: np.ndarray, sample_dt_s: float, segment_s: float, hs_target: float) -> tuple:
+def _stats(
+    elevation: npt.NDArray[np.float64], sample_dt_s: float, segment_s: float, hs_target: float
+) -> tuple:
     from hooksim_core.waves.seaway import peak_period, realised_spectrum
 
     m0 = np.var(elevation, axis=-1)

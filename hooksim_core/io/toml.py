@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError, read_text
 from hooksim_core.hydro.hull import Hull, load_hull
@@ -206,7 +207,7 @@ class _Table:
 
     def vector(
         self, name: str, rule: _Rule, *, length: int | None = None, min_length: int = 1, what: str = ""
-    ) -> np.ndarray:
+    ) -> npt.NDArray[np.float64]:
         """A list of numbers; ``length`` exact, else at least ``min_length`` entries."""
         count = f"{length}" if length is not None else f"at least {min_length}"
         bound = rule.bound()
@@ -325,7 +326,7 @@ def _check_format(data: dict[str, Any], source: str, expected: str) -> None:
 # --------------------------------------------------------------------------------------------------------
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
+def _readonly(a: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     a.setflags(write=False)
     return a
 
@@ -397,7 +398,7 @@ def _vessel_from_dict(data: dict[str, Any], source: str, folder: Path) -> Vessel
     )
 
 
-def _righting_lever(table: _Table) -> tuple[np.ndarray, np.ndarray]:
+def _righting_lever(table: _Table) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Heel [rad] and GZ [m] arrays of the ``[righting_lever]`` table, validated."""
     heel_key, gz_key = table.key("heel_deg"), table.key("gz_m")
     heel_deg = table.vector(

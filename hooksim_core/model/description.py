@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError
 
@@ -60,8 +61,8 @@ class Vessel:
     product_inertia_xy_kgm2: float
     product_inertia_xz_kgm2: float
     gm_m: float
-    heel_table_rad: np.ndarray = field(repr=False)
-    gz_table_m: np.ndarray = field(repr=False)
+    heel_table_rad: npt.NDArray[np.float64] = field(repr=False)
+    gz_table_m: npt.NDArray[np.float64] = field(repr=False)
     roll_damping_linear_nms: float
     roll_damping_quadratic_nms2: float
     length_pp_m: float
@@ -101,10 +102,10 @@ class Lift:
     """
 
     name: str
-    crane_tip_ship_m: np.ndarray = field(repr=False)
+    crane_tip_ship_m: npt.NDArray[np.float64] = field(repr=False)
     rope_length_m: float
     load_mass_kg: float
-    crane_foundation_ship_m: np.ndarray = field(repr=False)
+    crane_foundation_ship_m: npt.NDArray[np.float64] = field(repr=False)
     tugger_damping_ratio: float = 0.30
 
     @property

@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Generic, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
 from hooksim_core.errors import InputError, read_text
 from hooksim_core.waves.headings import wrap_pi
@@ -73,12 +74,12 @@ class Scenario:
     """
 
     name: str
-    time_s: np.ndarray
-    hs_m: np.ndarray
-    tp_s: np.ndarray
-    direction_from_rad: np.ndarray
-    spreading_exponent: np.ndarray
-    gamma: np.ndarray
+    time_s: npt.NDArray[np.float64]
+    hs_m: npt.NDArray[np.float64]
+    tp_s: npt.NDArray[np.float64]
+    direction_from_rad: npt.NDArray[np.float64]
+    spreading_exponent: npt.NDArray[np.float64]
+    gamma: npt.NDArray[np.float64]
 
     @property
     def duration_s(self) -> float:
@@ -87,7 +88,7 @@ class Scenario:
     def at(self, t_s: float) -> EarthSeaState:
         """The sea state ``t_s`` seconds after the scenario start (not stamped)."""
 
-        def interp(values: np.ndarray) -> float:
+        def interp(values: npt.NDArray[np.float64]) -> float:
             return float(np.interp(t_s, self.time_s, values))
 
         return EarthSeaState(
