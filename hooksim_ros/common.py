@@ -51,6 +51,14 @@ SENSOR_SUB_QOS = QoSProfile(
     reliability=ReliabilityPolicy.BEST_EFFORT,
     durability=DurabilityPolicy.VOLATILE,
 )
+# The advisor's ship/pose: every pose of a heading window must reach the callback, also when a replay at 800x
+# sends 800 poses a second while the callback is busy (2000 poses: 2.5 s of them; 100 s at 20 Hz live).
+POSE_SUB_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=2000,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+)
 
 WORLD_FRAME = "world"  # earth-fixed ENU (REP-103), origin at the ship's CG in calm-water equilibrium
 SHIP_FRAME = "base_link"  # ship frame at the CG: x forward, y to port, z up

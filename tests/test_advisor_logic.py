@@ -17,6 +17,7 @@ from hooksim_core.onboard.advisor import (
     NO_GO,
     UNKNOWN,
     AdvisorSettings,
+    PendingEstimates,
     advise,
     limits_over_angles,
     prepare_table,
@@ -250,3 +251,27 @@ def test_advice_is_a_value() -> None:
     a = advise(PREPARED, estimate(1.0), 0.0, NOW)
     assert a == replace(a)
     assert a.status_name == "GO"
+
+
+def test_an_estimate_waits_for_the_poses_of_its_heading_window() -> None:
+    """Answered in arrival order once a pose stamped at or after it has come, or after the wait."""
+    first = EarthSeaState(1.0, 8.0, 0.0, stamp_s=100.0)
+    second = EarthSeaState(1.2, 8.0, 0.0, stamp_s=160.0)
+    pending = PendingEstimates(wait_s=2.0)
+    pending.add(first, received_s=10.0)
+    pending.add(second, received_s=10.1)
+    assert pending.ready(newest_pose_s=99.0, now_s=10.2) == []  # the poses up to 100 s are on their way
+    assert pending.ready(newest_pose_s=100.0, now_s=10.3) == [first]
+    assert pending.ready(newest_pose_s=150.0, now_s=11.0) == [] and len(pending) == 1
+    assert pending.ready(newest_pose_s=150.0, now_s=12.1) == [second]  # the poses stopped: waited 2 s
+    assert len(pending) == 0
+
+
+def test_a_late_estimate_holds_back_the_ones_after_it() -> None:
+    """Answers keep the estimates' order (the hysteresis depends on it)."""
+    late, early = EarthSeaState(1.0, 8.0, 0.0, stamp_s=200.0), EarthSeaState(1.2, 8.0, 0.0, stamp_s=100.0)
+    pending = PendingEstimates(wait_s=2.0)
+    pending.add(late, received_s=0.0)
+    pending.add(early, received_s=0.0)
+    assert pending.ready(newest_pose_s=150.0, now_s=0.5) == []
+    assert pending.ready(newest_pose_s=200.0, now_s=0.6) == [late, early]

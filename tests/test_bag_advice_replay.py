@@ -24,7 +24,9 @@ from hooksim_ros.demo import demo_parameters
 BAG = REPO_ROOT / "bags" / "demo.mcap"
 INPUTS = ("/sea_state/estimate", "/ship/pose", "/lift/config")
 PLAYER = "import sys\nfrom hooksim_ros.commands.bag import main\nsys.exit(main(sys.argv[1:]))\n"
-RATE = 800.0  # twice the demo's own speed
+# The demo's own speed: its stale_after_s (600 s) is then 1.5 s of wall time, the margin the demo gives a
+# busy machine (at 800x a loaded machine made estimates stale before they were answered).
+RATE = 400.0
 
 
 def _key(advice: Any) -> tuple[float | None, float | None]:
@@ -87,6 +89,7 @@ def recorded_advice() -> list[Any]:
 
 def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(tmp_path: Path) -> None:
     from hooksim_msgs.msg import CapabilityAdvice
+    from rclpy.qos import QoSProfile
 
     from hooksim_ros.common import LATCHED_QOS
 
@@ -100,7 +103,11 @@ def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(t
     params.write_text(demo_parameters(RATE, 7200.0, 2.0, 0.0), encoding="utf-8")
     received: list[Any] = []
     with ros_node("bag_advice_replay_test") as ros:
-        ros.node.create_subscription(CapabilityAdvice, "advice", received.append, LATCHED_QOS)
+        # Latched, with room for a burst of answers while this process is busy.
+        history = QoSProfile(
+            depth=1000, reliability=LATCHED_QOS.reliability, durability=LATCHED_QOS.durability
+        )
+        ros.node.create_subscription(CapabilityAdvice, "advice", received.append, history)
         with node_child("hooksim_ros.nodes.advisor", ["--params-file", str(params)]) as advisor:
             assert ros.spin_until(lambda: bool(received), 30), advisor.describe()
             args = ["replay", str(BAG), "--clock", "--rate", str(RATE), "--topics", *INPUTS]

@@ -32,6 +32,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,6 +53,44 @@ FUTURE_TOLERANCE_S = 5.0
 
 _NOTE = re.compile(r"limit (below|above) ([0-9.eE+-]+) ?m")
 NAN = math.nan
+
+
+POSE_WAIT_S = 2.0  # how long an estimate waits for the poses of its heading window [s, wall]
+
+
+@dataclass
+class PendingEstimates:
+    """Sea-state estimates waiting for the ship poses of their heading window, in arrival order.
+
+    The advice on an estimate takes the mean heading over the poses stamped up to the estimate's stamp
+    (:class:`~hooksim_core.waves.headings.MeanHeading`).  Live, those poses have come before the estimate
+    (it is stamped when the waves were measured); a replayed log delivers the two topics in bursts in no
+    fixed order.  So an estimate is answered once a pose stamped at or after it has come (the poses of one
+    topic arrive in order), or after ``wait_s`` of waiting when the poses have stopped: then the advice is
+    a function of the stamps alone, and a replay gives the recorded advice.
+    """
+
+    wait_s: float = POSE_WAIT_S
+    queue: deque[tuple[EarthSeaState, float]] = field(default_factory=deque)  # (estimate, received [s])
+
+    def add(self, estimate: EarthSeaState, received_s: float) -> None:
+        """Queue ``estimate``, received at ``received_s`` (a monotonic clock) [s]."""
+        self.queue.append((estimate, received_s))
+
+    def ready(self, newest_pose_s: float, now_s: float) -> list[EarthSeaState]:
+        """Take, in arrival order, the estimates that can be answered now: those stamped at or before
+        ``newest_pose_s`` (the newest pose's stamp [s]) or received ``wait_s`` or more before ``now_s`` [s]
+        (the same clock as ``received_s``), up to the first that must wait on."""
+        out: list[EarthSeaState] = []
+        while self.queue:
+            estimate, received_s = self.queue[0]
+            if not (estimate.stamp_s <= newest_pose_s or now_s - received_s >= self.wait_s):
+                break
+            out.append(self.queue.popleft()[0])
+        return out
+
+    def __len__(self) -> int:
+        return len(self.queue)
 
 
 @dataclass(frozen=True)

@@ -48,10 +48,12 @@ from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import (
     GO,
+    POSE_WAIT_S,
     STATUS_NAMES,
     UNKNOWN,
     Advice,
     AdvisorSettings,
+    PendingEstimates,
     PreparedTable,
     advise,
     prepare_table,
@@ -62,6 +64,7 @@ from hooksim_ros.common import (
     ERROR,
     LATCHED_QOS,
     OK,
+    POSE_SUB_QOS,
     SENSOR_SUB_QOS,
     STREAM_QOS,
     WARN,
@@ -77,7 +80,6 @@ from hooksim_ros.common import (
 )
 from hooksim_ros.conversions import advice_msg, earth_sea_state, lift_config, pose_yaw
 
-POSE_WAIT_S = 2.0  # how long an estimate's advice waits for the poses of its heading window [s, wall]
 DEFAULT_TABLE_FUNCTION = "hooksim_core.analyses.studies:capability_table"
 
 
@@ -166,8 +168,7 @@ class CapabilityAdvisor(Node):
         self.workers: list[subprocess.Popen] = []  # table computations (hooksim_ros.nodes.table_worker)
         self.current_config: LiftConfig | None = None  # from lift/config; None before the first
         self.estimate: EarthSeaState | None = None
-        self.estimate_received_s = -math.inf  # time.monotonic() at the estimate's arrival [s]
-        self.advice_deferred = False  # an estimate's advice waits for the poses of its heading window
+        self.pending = PendingEstimates()  # estimates waiting for the poses of their heading window
         # poses are kept for as long as an estimate can be used
         self.heading = MeanHeading(window_s=window, keep_s=window + self.settings.stale_after_s)
         self.status = UNKNOWN
@@ -189,12 +190,12 @@ class CapabilityAdvisor(Node):
         self.publisher = self.create_publisher(CapabilityAdvice, "advice", LATCHED_QOS)
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", STREAM_QOS)
         self.create_subscription(SeaState, "sea_state/estimate", self._on_estimate, SENSOR_SUB_QOS)
-        self.create_subscription(PoseStamped, "ship/pose", self._on_pose, SENSOR_SUB_QOS)
+        self.create_subscription(PoseStamped, "ship/pose", self._on_pose, POSE_SUB_QOS)
         self.create_subscription(LiftConfigMsg, "lift/config", self._on_lift_config, LATCHED_QOS)
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(period, self._publish_advice, clock=wall)
         self.create_timer(1.0, self._publish_diagnostics, clock=wall)
-        self.create_timer(POSE_WAIT_S / 20.0, self._publish_deferred_advice, clock=wall)
+        self.create_timer(POSE_WAIT_S / 20.0, self._advise_ready_estimates, clock=wall)
         self._publish_advice()
 
     # ------------------------------------------------------------------------------------ parameters
@@ -217,28 +218,18 @@ class CapabilityAdvisor(Node):
     # --------------------------------------------------------------------------------------- inputs
 
     def _on_estimate(self, msg: SeaState) -> None:
-        self.estimate = earth_sea_state(msg)
-        self.estimate_received_s = time.monotonic()
-        self._publish_advice()
+        self.pending.add(earth_sea_state(msg), time.monotonic())
+        self._advise_ready_estimates()
 
     def _on_pose(self, msg: PoseStamped) -> None:
         self.heading.add(*pose_yaw(msg))
-        if self.advice_deferred and not self._heading_window_incomplete():
-            self._publish_advice()
+        if self.pending:
+            self._advise_ready_estimates()
 
-    def _publish_deferred_advice(self) -> None:
-        if self.advice_deferred:
+    def _advise_ready_estimates(self) -> None:
+        for estimate in self.pending.ready(self.heading.newest_s, time.monotonic()):
+            self.estimate = estimate
             self._publish_advice()
-
-    def _heading_window_incomplete(self) -> bool:
-        """No pose stamped at or after the estimate has come yet, and the estimate is less than
-        ``POSE_WAIT_S`` (wall) old: the poses of its heading window may still be on their way (a replayed
-        log delivers the two topics in bursts, in no fixed order)."""
-        return (
-            self.estimate is not None
-            and self.heading.newest_s < self.estimate.stamp_s
-            and time.monotonic() - self.estimate_received_s < POSE_WAIT_S
-        )
 
     def _on_lift_config(self, msg: LiftConfigMsg) -> None:
         config = lift_config(msg)
@@ -357,11 +348,6 @@ class CapabilityAdvisor(Node):
         )
 
     def _publish_advice(self) -> None:
-        # The advice on an estimate waits for the poses of its heading window, so that it is a function of the
-        # stamps alone (a replay gives the recorded advice).
-        self.advice_deferred = self._heading_window_incomplete()
-        if self.advice_deferred:
-            return
         start = time.perf_counter()
         prepared, problem = self._table()
         clock = self.get_clock()
