@@ -15,8 +15,9 @@ from pathlib import Path
 
 from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
 from hooksim_core.hydro import database
-from hooksim_core.hydro.hull import Hull, load_hull
+from hooksim_core.hydro.hull import Hull
 from hooksim_core.io import toml
+from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import Lift, Vessel
 from hooksim_core.waves.linear_response import LinearResponse, closed_form_response
 

@@ -9,7 +9,8 @@ import pytest
 
 from hooksim_core import case_study
 from hooksim_core.errors import InputError
-from hooksim_core.hydro.hull import format_offsets, load_hull, make_hull, parse_offsets
+from hooksim_core.hydro.hull import make_hull
+from hooksim_core.io.offsets import format_offsets, load_hull, parse_offsets
 from hooksim_core.io.toml import load_vessel, vessel_hull
 
 REPO = Path(__file__).resolve().parent.parent

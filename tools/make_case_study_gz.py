@@ -28,8 +28,8 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from hooksim_core import case_study  # noqa: E402
-from hooksim_core.hydro.hull import load_hull  # noqa: E402
 from hooksim_core.hydro.hydrostatics import floating_condition, gz_curve  # noqa: E402
+from hooksim_core.io.offsets import load_hull  # noqa: E402
 
 GM_M = 2.71
 HEEL_STEP_DEG = 2.5

@@ -50,7 +50,8 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from hooksim_core.case_study import HULL_FILE as CASE_STUDY_HULL_FILE  # noqa: E402
-from hooksim_core.hydro.hull import format_offsets, make_hull  # noqa: E402
+from hooksim_core.hydro.hull import make_hull  # noqa: E402
+from hooksim_core.io.offsets import format_offsets  # noqa: E402
 
 HULL_FILE = REPO / "hooksim_core" / "data" / CASE_STUDY_HULL_FILE
 

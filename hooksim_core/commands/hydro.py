@@ -88,7 +88,7 @@ def _hull_sections(args: argparse.Namespace, vessel: Vessel) -> HullSections:
 
         hull = load_vessel_data(args.vessel).hull()
         return parametric() if hull is None else hull_sections_from_hull(hull)
-    from hooksim_core.hydro.hull import load_hull
+    from hooksim_core.io.offsets import load_hull
 
     return hull_sections_from_hull(load_hull(args.hull))
 

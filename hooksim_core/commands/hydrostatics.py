@@ -55,8 +55,8 @@ def cmd_hydrostatics(args: argparse.Namespace) -> int:
     import numpy as np
 
     from hooksim_core.case_study import load_vessel_data
-    from hooksim_core.hydro.hull import load_hull
     from hooksim_core.hydro.hydrostatics import gz_curve, lever_in_wave
+    from hooksim_core.io.offsets import load_hull
 
     data = load_vessel_data(args.vessel)
     vessel = data.vessel

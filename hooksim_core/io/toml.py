@@ -26,7 +26,8 @@ import numpy as np
 import numpy.typing as npt
 
 from hooksim_core.errors import InputError, read_text
-from hooksim_core.hydro.hull import Hull, load_hull
+from hooksim_core.hydro.hull import Hull
+from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import GRAVITY_M_S2, Lift, Vessel
 
 VESSEL_FORMAT = "hooksim-vessel/1"
