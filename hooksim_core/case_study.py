@@ -16,7 +16,7 @@ from pathlib import Path
 from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
 from hooksim_core.hydro import database
 from hooksim_core.hydro.hull import Hull
-from hooksim_core.io import toml
+from hooksim_core.io import hydro_npz, toml
 from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import Lift, Vessel
 from hooksim_core.waves.linear_response import LinearResponse, closed_form_response
@@ -54,7 +54,7 @@ def hull() -> Hull:
 def hydro_database() -> database.HydroDatabase:
     """The case-study ship's hydrodynamic database (``hooksim_core/data/case_study_hydro.npz``,
     docs/hydro.md)."""
-    return database.load_database(DATA_DIR / HYDRO_DATABASE_FILE, f"<embedded {HYDRO_DATABASE_FILE}>")
+    return hydro_npz.load_database(DATA_DIR / HYDRO_DATABASE_FILE, f"<embedded {HYDRO_DATABASE_FILE}>")
 
 
 def linear_response(ship: Vessel | None = None) -> LinearResponse:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hooksim_core import case_study
-from hooksim_core.hydro.database import load_database
+from hooksim_core.io.hydro_npz import load_database
 
 
 def hooksim(capsys, *args: str, check: bool = True) -> tuple[int, str, str]:

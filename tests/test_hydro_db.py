@@ -17,12 +17,11 @@ from hooksim_core.hydro.database import (
     interpolate_excitation,
     interpolate_radiation,
     is_port_starboard_symmetric,
-    load_database,
     rigid_body_mass_matrix,
-    save_database,
     shift_reference_point,
     wavenumber,
 )
+from hooksim_core.io.hydro_npz import load_database, save_database
 
 
 @pytest.fixture(scope="module")

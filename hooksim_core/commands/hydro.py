@@ -109,8 +109,8 @@ def _compute_command(args: argparse.Namespace) -> str:
 
 
 def cmd_compute(args: argparse.Namespace) -> int:
-    from hooksim_core.hydro.database import save_database
     from hooksim_core.io.capytaine import compute_database, parse_headings_deg, require
+    from hooksim_core.io.hydro_npz import save_database
 
     require("capytaine")
     if args.quiet:
@@ -172,7 +172,7 @@ def cmd_compute(args: argparse.Namespace) -> int:
 
 def _load_db(args: argparse.Namespace) -> HydroDatabase:
     from hooksim_core import case_study
-    from hooksim_core.hydro.database import load_database
+    from hooksim_core.io.hydro_npz import load_database
 
     return case_study.hydro_database() if args.db is None else load_database(args.db)
 
@@ -269,7 +269,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_import(args: argparse.Namespace) -> int:
-    from hooksim_core.hydro.database import save_database
+    from hooksim_core.io.hydro_npz import save_database
 
     vessel = _vessel(args)
     mass = _mass_matrix(args, vessel)
