@@ -13,10 +13,11 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from hooksim_core.analyses.capability_table import CapabilityTable, read_capability_table
+from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.hydro import database
 from hooksim_core.hydro.hull import Hull
 from hooksim_core.io import hydro_npz, toml
+from hooksim_core.io.capability_table import read_capability_table
 from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import Lift, Vessel
 from hooksim_core.waves.linear_response import LinearResponse, closed_form_response

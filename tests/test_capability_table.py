@@ -7,12 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from hooksim_core.analyses.capability_table import (
-    CapabilityTable,
-    read_capability_table,
-    write_capability_table,
-)
+from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.errors import InputError
+from hooksim_core.io.capability_table import read_capability_table, write_capability_table
 from hooksim_core.model.description import LiftConfig
 
 

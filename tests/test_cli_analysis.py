@@ -6,7 +6,7 @@ import json
 import pytest
 from cli_helpers import hooksim as run_hooksim
 
-from hooksim_core.analyses.capability_table import read_capability_table
+from hooksim_core.io.capability_table import read_capability_table
 
 hooksim = functools.partial(run_hooksim, timeout=600.0)  # the capability runs take longer
 

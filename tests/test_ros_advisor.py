@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from ros_helpers import node_child, ros_node, set_parameters
 
-from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
+from hooksim_core.analyses.capability_table import CapabilityTable
+from hooksim_core.io.capability_table import write_capability_table
 from hooksim_core.model.description import LiftConfig
 
 ADVISOR = "hooksim_ros.nodes.advisor"
@@ -314,7 +315,7 @@ def test_a_table_marked_placeholder_is_used_with_a_warning_on_diagnostics(table_
 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-    from hooksim_core.analyses.capability_table import read_capability_table
+    from hooksim_core.io.capability_table import read_capability_table
 
     table = read_capability_table(table_file)
     marked = tmp_path / "placeholder.json"

@@ -1,20 +1,7 @@
-"""The capability table: limiting Hs per criterion, peak period and encounter angle, as a versioned file.
+"""The capability table: limiting Hs per criterion, peak period and encounter angle.
 
-Written by ``hooksim capability --out TABLE`` and read by the ROS capability advisor.  Format
-``hooksim-capability/1``, a JSON object (UTF-8):
-
-    {
-      "format": "hooksim-capability/1",
-      "vessel": "<vessel name>", "lift": "<lift name>",
-      "lift_config": {"crane_tip_ship_m": [x, y, z], "rope_length_m": l, "load_mass_kg": m},
-      "criteria": [{"name": "relative", "limit_m_s": 0.2}, ...],
-      "peak_period_s": [T_1, ...],                 # ascending, JONSWAP peak periods Tp [s]
-      "encounter_angle_deg": [mu_1, ...],          # ascending in [0, 360): 0 = waves from astern,
-                                                   # 90 = beam waves from starboard, 180 = head seas
-      "limiting_hs_m": [[[...]]],                  # [criterion][period][angle] [m]; null where not found
-      "notes": [[[...]]],                          # same shape: "" or e.g. "limit below 0.1 m"
-      "provenance": {...}                          # command, seeds, duration_s, dt_s, date, hooksim version
-    }
+Made by the capability search (``hooksim capability``, :func:`hooksim_core.analyses.studies.capability_table`)
+and read by the advisor.  Its file format ``hooksim-capability/1`` is :mod:`hooksim_core.io.capability_table`.
 
 A cell with a note has no limit: "limit below 0.1 m" means the criterion fails even in the smallest sea
 searched (treat as 0), "limit above 10 m" that it holds in the largest (treat as the search's upper end).
@@ -22,19 +9,14 @@ searched (treat as 0), "limit above 10 m" that it holds in the largest (treat as
 
 from __future__ import annotations
 
-import json
 import math
-import os
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
 
-from hooksim_core.errors import InputError, read_text
+from hooksim_core.errors import InputError
 from hooksim_core.model.description import LiftConfig
-
-FORMAT = "hooksim-capability/1"
 
 
 @dataclass(frozen=True)
@@ -114,75 +96,3 @@ class CapabilityTable:
                 if wt * wm != 0.0:
                     result += wt * wm * self.limiting_hs_m[:, ti, mi]
         return result
-
-    def to_json(self) -> dict:
-        limits = [
-            [[None if math.isnan(v) else float(v) for v in row] for row in c] for c in self.limiting_hs_m
-        ]
-        notes = self.notes or np.full(self.limiting_hs_m.shape, "").tolist()
-        return {
-            "format": FORMAT,
-            "vessel": self.vessel,
-            "lift": self.lift,
-            "lift_config": {} if self.lift_config is None else self.lift_config.to_dict(),
-            "criteria": [{"name": n, "limit_m_s": lim} for n, lim in self.criteria],
-            "peak_period_s": [float(t) for t in self.peak_period_s],
-            "encounter_angle_deg": [math.degrees(float(m)) for m in self.encounter_angle_rad],
-            "limiting_hs_m": limits,
-            "notes": [[list(row) for row in c] for c in notes],  # [criterion][period][angle]
-            "provenance": self.provenance,
-        }
-
-
-def write_capability_table(table: CapabilityTable, path: str | os.PathLike[str]) -> None:
-    """Write ``table`` as a ``hooksim-capability/1`` JSON file."""
-    with open(path, "w", encoding="utf-8") as handle:
-        json.dump(table.to_json(), handle, indent=1, allow_nan=False)
-        handle.write("\n")
-
-
-def read_capability_table(path: str | os.PathLike[str]) -> CapabilityTable:
-    """Read and validate a ``hooksim-capability/1`` file; every problem is an InputError naming the file."""
-    name = os.fspath(path)
-    text = read_text(Path(name).read_bytes, name, "a capability table")
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{name}: not a capability table (invalid JSON: {exc})") from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        found = data.get("format") if isinstance(data, dict) else type(data).__name__
-        raise InputError(f"{name}: format is {found!r}, expected {FORMAT!r}")
-    try:
-        criteria = tuple((str(c["name"]), float(c["limit_m_s"])) for c in data["criteria"])
-        periods = np.array(data["peak_period_s"], dtype=float)
-        angles = np.radians(np.array(data["encounter_angle_deg"], dtype=float))
-        limits = np.array(
-            [
-                [[math.nan if v is None else float(v) for v in row] for row in c]
-                for c in data["limiting_hs_m"]
-            ],
-            dtype=float,
-        )
-        notes = tuple(tuple(tuple(str(x) for x in row) for row in c) for c in data.get("notes", []))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InputError(f"{name}: malformed capability table ({type(exc).__name__}: {exc})") from None
-    if not (np.all(np.isfinite(periods)) and np.all(np.isfinite(angles))):
-        raise InputError(f"{name}: periods and angles must be finite numbers")
-    if np.any(limits[np.isfinite(limits)] < 0):
-        raise InputError(f"{name}: limiting_hs_m must be >= 0 [m]")
-    try:
-        config = data.get("lift_config") or None
-        lift_config = None if config is None else LiftConfig.from_dict(config)
-        return CapabilityTable(
-            criteria=criteria,
-            peak_period_s=periods,
-            encounter_angle_rad=angles,
-            limiting_hs_m=limits,
-            notes=notes,
-            vessel=str(data.get("vessel", "")),
-            lift=str(data.get("lift", "")),
-            lift_config=lift_config,
-            provenance=dict(data.get("provenance", {})),
-        )
-    except InputError as exc:
-        raise InputError(f"{name}: {exc}") from None

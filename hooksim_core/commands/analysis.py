@@ -200,8 +200,8 @@ def cmd_rao(args: argparse.Namespace) -> int:
 
 def cmd_capability(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.capability_search import Criterion
-    from hooksim_core.analyses.capability_table import write_capability_table
     from hooksim_core.analyses.studies import capability
+    from hooksim_core.io.capability_table import write_capability_table
 
     data, lift = load_descriptions(args)
     vessel = data.vessel

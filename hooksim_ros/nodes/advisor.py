@@ -43,8 +43,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from hooksim_core import case_study
-from hooksim_core.analyses.capability_table import read_capability_table
 from hooksim_core.errors import HooksimError, InputError
+from hooksim_core.io.capability_table import read_capability_table
 from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import (
     GO,

@@ -25,9 +25,10 @@ from hooksim_core.model.description import LiftConfig
 
 
 def compute(spec: str, vessel_file: str, lift_file: str, config: LiftConfig, out: str) -> None:
-    from hooksim_core.analyses.capability_table import CapabilityTable, write_capability_table
+    from hooksim_core.analyses.capability_table import CapabilityTable
     from hooksim_core.case_study import load_descriptions
     from hooksim_core.errors import InputError
+    from hooksim_core.io.capability_table import write_capability_table
 
     module_name, _, attr = spec.partition(":")
     function = getattr(importlib.import_module(module_name), attr)
