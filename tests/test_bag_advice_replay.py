@@ -115,7 +115,8 @@ def test_replaying_the_demo_bag_into_a_fresh_advisor_gives_the_recorded_advice(t
             with python_child(PLAYER, args, name="player") as player:
                 assert ros.spin_until(lambda: player.process.poll() is not None, 120), player.describe()
                 assert player.wait(10) == 0, player.describe()
-            ros.spin_for(1.0)  # the last answers
+            # The last answers (a busy advisor lags behind the player).
+            ros.spin_until(lambda: len(answers_to_estimates(received)) >= len(expected), 10)
             assert advisor.process.poll() is None, advisor.describe()
 
     assert received[0].status == CapabilityAdvice.UNKNOWN  # a fresh advisor: no estimate yet
