@@ -103,6 +103,7 @@ DOMAIN_ID = _isolate_ros()
 os.environ.setdefault("HOOKSIM_CACHE_DIR", str(REPO_ROOT / "build" / "cache"))
 
 # Imported only now: ros_helpers imports nothing from ROS at module level, but keep the order obvious.
+import derivation_check  # noqa: E402
 import ros_helpers  # noqa: E402
 
 _shm_at_start: set[str] = set()
@@ -116,6 +117,11 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     _shm_at_start.update(ros_helpers.shm_segments())
 
 
+def pytest_collection_finish(session: pytest.Session) -> None:
+    if any(item.path.name == "test_eom_derivation.py" for item in session.items):
+        session.config.stash[derivation_check.RUNNING] = derivation_check.start()
+
+
 def _dead_new_segments() -> set[str]:
     """Fast DDS files that appeared during this run and that no live process maps or holds open."""
     new = ros_helpers.shm_segments() - _shm_at_start
@@ -126,6 +132,8 @@ def _dead_new_segments() -> set[str]:
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    if derivation_check.RUNNING in session.config.stash:
+        derivation_check.stop(session.config.stash[derivation_check.RUNNING])
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
 
     def say(line: str) -> None:

@@ -1,20 +1,12 @@
 """The generated equations of motion are what the sympy derivation gives today."""
 
-import subprocess
-import sys
-from pathlib import Path
-
 import pytest
+from derivation_check import RUNNING, start
 
-ROOT = Path(__file__).resolve().parent.parent
 
-
-def test_generated_code_is_current():
+def test_generated_code_is_current(request: pytest.FixtureRequest) -> None:
     pytest.importorskip("sympy")
-    result = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / "derive_eom.py"), "--check"],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert result.returncode == 0, result.stderr
+    # Started with the session (tests/conftest.py), or now when this test runs alone.
+    process = request.config.stash.get(RUNNING, None) or start()
+    _, stderr = process.communicate(timeout=600)
+    assert process.returncode == 0, stderr
