@@ -10,6 +10,7 @@ import time
 from typing import Any
 
 import pytest
+from cli_helpers import hooksim
 from ros_helpers import python_child, ros_node, shm_base, shm_segments, shm_segments_in_use
 
 UP = "import sys; from hooksim_core.cli import main; sys.exit(main(sys.argv[1:]))"
@@ -105,3 +106,16 @@ def test_demo_runs_the_suite_and_prints_the_advice_timeline() -> None:
     assert re.search(r"00:10  end      600 s simulated", output), output
     assert re.search(r"advice went (UNKNOWN -> )?GO$", output, re.M), output
     assert "recording: off" in output
+
+
+@pytest.mark.parametrize(
+    "name, words", [("exists.mcap", "exists already"), ("no/such/dir/x.mcap", "does not exist")]
+)
+def test_demo_refuses_a_record_file_it_cannot_write_before_starting(
+    tmp_path: Any, name: str, words: str
+) -> None:
+    (tmp_path / "exists.mcap").write_bytes(b"")
+    result = hooksim("demo", "--record", str(tmp_path / name), check=False)
+    assert result.returncode == 2, result.stderr
+    assert words in result.stderr and "Traceback" not in result.stderr
+    assert "sim time" not in result.stdout  # no suite was started
