@@ -125,15 +125,10 @@ def _recorder_command(path: str | None) -> tuple[list[str] | None, str]:
     """(the recorder's command line or None, what to say about recording)."""
     if path is None:
         return None, "recording: off (use --record FILE.mcap)"
-    from hooksim_ros.bag.layout import BagError
     from hooksim_ros.bag.recorder import demo_command
+    from hooksim_ros.bag.writer import check_new_bag_path
 
-    # Checked before the suite starts: the recorder would refuse these only once it runs.
-    target = Path(path)
-    if target.exists():
-        raise BagError(f"{path} exists already (choose another name for --record, or remove it first)")
-    if not target.parent.is_dir():
-        raise BagError(f"{path}: folder {target.parent} does not exist")
+    check_new_bag_path(path)  # before the suite starts: the recorder would refuse it only once it runs
     return list(demo_command(path)), f"recording: MCAP log {os.path.abspath(path)}"
 
 

@@ -135,6 +135,16 @@ def library_string() -> str:
     return f"hooksim {HOOKSIM_VERSION}; {LIBRARY_IDENTIFIER}"
 
 
+def check_new_bag_path(path: str | os.PathLike[str], overwrite: bool = False) -> None:
+    """BagError unless a new bag can be written at ``path``: it must not exist (unless ``overwrite``) and its
+    folder must."""
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise BagError(f"{path} exists already (choose another name, or remove it first)")
+    if not path.parent.is_dir():
+        raise BagError(f"cannot write {path}: folder {path.parent} does not exist")
+
+
 class BagWriter:
     """Write an MCAP file in rosbag2's layout (see the module docstring). Use it as a context manager: the
     file is finished (metadata record, summary, footer) on leaving the block, also after an exception.
@@ -156,10 +166,7 @@ class BagWriter:
         from mcap.writer import CompressionType, Writer
 
         self.path = Path(path)
-        if self.path.exists() and not overwrite:
-            raise BagError(f"{self.path} exists already (choose another name, or remove it first)")
-        if not self.path.parent.is_dir():
-            raise BagError(f"cannot write {self.path}: folder {self.path.parent} does not exist")
+        check_new_bag_path(self.path, overwrite)
         kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
         if compression not in kinds:
             raise BagError(f"unknown chunk compression {compression!r} (choose from {', '.join(kinds)})")
