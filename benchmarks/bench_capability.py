@@ -16,7 +16,8 @@ import numpy as np
 
 from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import Criterion
-from hooksim_core.analyses.studies import analysis_model, capability
+from hooksim_core.analyses.studies import capability
+from hooksim_core.case_study import load_vessel_data
 
 PAPER_WALL_S = 15 * 60.0
 PAPER_SIMULATED_S = 365.25 * 86400.0
@@ -29,21 +30,19 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=10_000.0)
     args = parser.parse_args()
     warnings.simplefilter("ignore")  # the frequency-range note of the Tp = 7 s sea states
-    vessel, lift = case_study.vessel(), case_study.lift()
-    model = analysis_model(vessel, lift, case_study.hull())  # the lever table: cached, as in use
-    response = case_study.linear_response()
-    capability(vessel, lift, response, [9.5], [1.5], [Criterion("relative", 0.2)], 1, 200.0, model=model)
+    data = load_vessel_data(None)
+    model = data.model(case_study.lift())  # the lever table in waves: cached, as in use
+    response = data.linear_response()
+    capability(model, response, [9.5], [1.5], [Criterion("relative", 0.2)], 1, 200.0)
     start = time.perf_counter()
     result = capability(
-        vessel,
-        lift,
+        model,
         response,
         [7.0, 9.5, 12.0],
         np.radians(np.arange(0.0, 360.0, args.headings_step_deg)),
         [Criterion("relative", 0.2), Criterion("absolute", 0.2)],
         n_seeds=args.seeds,
         duration_s=args.duration,
-        model=model,
     )
     wall = time.perf_counter() - start
     print(

@@ -2,16 +2,19 @@
 files of ``hooksim_core/data`` make it up.
 
 The vessel, the lift, the hull, the hydrodynamic database (Capytaine) and the linear response from it, and
-the capability table the ROS advisor uses by default.  Commands and nodes use the case study when the user
-names no vessel file (:func:`load_vessel_data`); the analyses take the response and the hull from their
-caller and never look the case study up themselves.
+the capability table the ROS advisor uses by default.  The case-study vessel file names its hull and its
+database like any vessel file; commands and nodes use it when the user names no vessel file
+(:func:`load_vessel_data`).  The analyses take the response and the model from their caller
+(:class:`~hooksim_core.vessel_data.VesselData`) and never look the case study up themselves.
 """
 
 from __future__ import annotations
 
+import math
 import os
-from dataclasses import dataclass
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.hydro import database
@@ -20,7 +23,8 @@ from hooksim_core.io import hydro_npz, toml
 from hooksim_core.io.capability_table import read_capability_table
 from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import Lift, Vessel
-from hooksim_core.waves.linear_response import LinearResponse, closed_form_response
+from hooksim_core.vessel_data import Lever, ResponseSettings, VesselData, with_database
+from hooksim_core.waves.linear_response import LinearResponse
 
 # Package data on disk (never a zip: numba writes its kernel cache next to the modules, too).
 DATA_DIR = Path(__file__).resolve().parent / "data"
@@ -59,9 +63,10 @@ def hydro_database() -> database.HydroDatabase:
 
 
 def linear_response(ship: Vessel | None = None) -> LinearResponse:
-    """The linear response from the case-study database for the case-study vessel, or for ``ship`` (the same
-    hull in another loading condition: the viscous roll damping is linearised with its values)."""
-    return database.linear_response(hydro_database(), vessel() if ship is None else ship)
+    """The linear response from the case-study database (default settings) for the case-study vessel, or
+    for ``ship`` (the same hull in another loading condition: the viscous roll damping is linearised with its
+    values)."""
+    return VesselData(vessel() if ship is None else ship).linear_response()
 
 
 def capability_table_path() -> Path:
@@ -75,38 +80,17 @@ def capability_table() -> CapabilityTable:
     return read_capability_table(capability_table_path())
 
 
-@dataclass(frozen=True)
-class VesselData:
-    """A vessel with the hull and the linear response the analyses take with it.
-
-    Attributes
-    ----------
-    vessel : Vessel
-    is_case_study : bool
-        True: the embedded case study, with its hull and the response from its shipped BEM database.
-        False: a user's vessel file, with the hull its ``[hull] offsets_file`` names (None without one) and
-        the closed-form box-hull response (a vessel file cannot name a hydrodynamic database yet).
-    """
-
-    vessel: Vessel
-    is_case_study: bool
-
-    def hull(self) -> Hull | None:
-        """The hull for the righting lever in waves (None: the vessel file names none)."""
-        return hull() if self.is_case_study else toml.vessel_hull(self.vessel)
-
-    def linear_response(self) -> LinearResponse:
-        """The ship's linear motions and exciting roll moment per unit wave."""
-        if self.is_case_study:
-            return linear_response(self.vessel)
-        return closed_form_response(self.vessel)
-
-
-def load_vessel_data(path: str | os.PathLike[str] | None) -> VesselData:
-    """The vessel file at ``path`` (``hooksim-vessel/1``), or the case study when ``path`` is None."""
-    if path is None:
-        return VesselData(vessel(), is_case_study=True)
-    return VesselData(toml.load_vessel(path), is_case_study=False)
+def load_vessel_data(
+    path: str | os.PathLike[str] | None,
+    hydro: str | os.PathLike[str] | None = None,
+    response: ResponseSettings | None = None,
+    lever: Lever = "waves",
+) -> VesselData:
+    """The vessel file at ``path`` (``hooksim-vessel/1``; None: the case study) with the response and lever
+    chosen: ``hydro`` a database file that replaces the one the vessel file names (``--hydro``),
+    ``response`` its settings (default :class:`ResponseSettings`)."""
+    chosen = vessel() if path is None else toml.load_vessel(path)
+    return VesselData(with_database(chosen, hydro), response or ResponseSettings(), lever)
 
 
 def load_lift(path: str | os.PathLike[str] | None) -> Lift:
@@ -115,12 +99,37 @@ def load_lift(path: str | os.PathLike[str] | None) -> Lift:
 
 
 def load_descriptions(
-    vessel_path: str | os.PathLike[str] | None, lift_path: str | os.PathLike[str] | None
+    vessel_path: str | os.PathLike[str] | None,
+    lift_path: str | os.PathLike[str] | None,
+    hydro: str | os.PathLike[str] | None = None,
+    response: ResponseSettings | None = None,
+    lever: Lever = "waves",
 ) -> tuple[VesselData, Lift]:
-    """The vessel and the lift of these files (None: the case study's), checked against each other."""
-    data = load_vessel_data(vessel_path)
+    """The vessel and the lift of these files (None: the case study's), checked against each other; the
+    other arguments as :func:`load_vessel_data`."""
+    data = load_vessel_data(vessel_path, hydro, response, lever)
     chosen = load_lift(lift_path)
     toml.check_lift_fits_vessel(
         chosen, data.vessel, _shown(LIFT_FILE) if lift_path is None else lift_path, vessel_path
     )
     return data, chosen
+
+
+def load_from_parameters(values: Mapping[str, Any]) -> tuple[VesselData, Lift]:
+    """:func:`load_descriptions` from the vessel parameters of the ROS nodes (docs/ros.md): ``vessel_file``,
+    ``lift_file``, ``hydro_file`` ('' = none given), ``response``, ``lever``, ``roll_linearisation_deg``,
+    ``response_refinement``, ``response_interpolation`` (a JSON-ready mapping, which is how the advisor hands
+    them to its table worker)."""
+    response = ResponseSettings(
+        kind=values["response"],
+        roll_linearisation_rad=math.radians(float(values["roll_linearisation_deg"])),
+        frequency_refinement=int(values["response_refinement"]),
+        interpolation=values["response_interpolation"],
+    )
+    return load_descriptions(
+        values["vessel_file"] or None,
+        values["lift_file"] or None,
+        values["hydro_file"] or None,
+        response,
+        values["lever"],
+    )

@@ -146,6 +146,72 @@ class ParameterSpec:
     constraints: str = ""
 
 
+def vessel_parameters() -> tuple[ParameterSpec, ...]:
+    """The parameters that choose the vessel, the lift and how the ship's response and model are made,
+    the same in the simulator and the advisor (its computed tables) as the CLI's options of the same names
+    (``hooksim_core.vessel_data``; read by ``hooksim_core.case_study.load_from_parameters``)."""
+    from hooksim_core.hydro.database import INTERPOLATIONS, ROLL_AMPLITUDE_DEFAULT_RAD
+    from hooksim_core.vessel_data import (
+        DEFAULT_FREQUENCY_REFINEMENT,
+        LEVERS,
+        MAX_FREQUENCY_REFINEMENT,
+        MAX_ROLL_LINEARISATION_RAD,
+        RESPONSE_KINDS,
+    )
+
+    def choices(values: Sequence[str]) -> str:
+        return " or ".join(f"'{v}'" for v in values)
+
+    spec = ParameterSpec
+    return (
+        spec("vessel_file", "", "vessel (hooksim-vessel/1 TOML); '' = case study", read_only=True),
+        spec("lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True),
+        spec(
+            "hydro_file",
+            "",
+            "hydrodynamic database (hooksim-hydro/1); '' = the vessel file's [hydrodynamics] database_file",
+            read_only=True,
+        ),
+        spec(
+            "response",
+            RESPONSE_KINDS[0],
+            "ship's linear response: from the hydrodynamic database, or the closed-form estimate (warned)",
+            read_only=True,
+            constraints=choices(RESPONSE_KINDS),
+        ),
+        spec(
+            "lever",
+            LEVERS[0],
+            "righting lever: in the equivalent wave (from the vessel's hull) or the calm-water GZ curve",
+            read_only=True,
+            constraints=choices(LEVERS),
+        ),
+        spec(
+            "roll_linearisation_deg",
+            math.degrees(ROLL_AMPLITUDE_DEFAULT_RAD),
+            "roll amplitude at which d_Q is linearised for the database's RAOs [deg]",
+            0.01,
+            math.degrees(MAX_ROLL_LINEARISATION_RAD),
+            read_only=True,
+        ),
+        spec(
+            "response_refinement",
+            DEFAULT_FREQUENCY_REFINEMENT,
+            "each interval of the database's frequencies split into this many [-]",
+            1,
+            MAX_FREQUENCY_REFINEMENT,
+            read_only=True,
+        ),
+        spec(
+            "response_interpolation",
+            INTERPOLATIONS[0],
+            "interpolation of the database in frequency",
+            read_only=True,
+            constraints=choices(INTERPOLATIONS),
+        ),
+    )
+
+
 def declare_all(node: Node, table: Sequence[ParameterSpec]) -> dict[str, Any]:
     """Declare every parameter of ``table``, in its order; returns name -> value (after overrides)."""
     return {

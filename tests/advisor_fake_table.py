@@ -11,7 +11,7 @@ from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.model.description import LiftConfig
 
 
-def capability_table(vessel, lift, progress=None) -> CapabilityTable:
+def capability_table(model, response, progress=None) -> CapabilityTable:
     for i in range(5):
         if progress is not None:
             progress(i / 5)
@@ -21,8 +21,8 @@ def capability_table(vessel, lift, progress=None) -> CapabilityTable:
         peak_period_s=np.array([4.0, 16.0]),
         encounter_angle_rad=np.radians([0.0, 90.0, 180.0, 270.0]),
         limiting_hs_m=np.full((2, 2, 4), 2.5),
-        vessel=vessel.name,
-        lift=lift.name,
-        lift_config=LiftConfig.of(lift),
+        vessel=model.vessel.name,
+        lift=model.lift.name,
+        lift_config=LiftConfig.of(model.lift),
         provenance={"made_by": "tests/advisor_fake_table.py"},
     )

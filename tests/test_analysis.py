@@ -40,7 +40,7 @@ def test_linear_rao_matches_time_domain_at_small_waves(case):
     s_ee = np.mean(wave, axis=0)
     # Where the sea has energy (the synthesis leaves the spectrum's far tails out) around both resonances.
     band = (omega_td > 0.3) & (omega_td < 1.0) & (s_ee > 0.05 * s_ee.max())
-    linear = roll_rao(vessel, lift, response, omega_td[band], math.pi / 2)
+    linear = roll_rao(model, response, omega_td[band], math.pi / 2)
     slope = omega_td[band] ** 2 / 9.80665
     ratio = rao_td[band] / (linear.with_load * slope)
     print("time-domain / linear roll RAO:", np.round(omega_td[band][[0, -1]], 2), np.round(ratio, 3))
@@ -52,10 +52,8 @@ def test_linear_rao_matches_time_domain_at_small_waves(case):
 def test_capability_limit_is_where_the_criterion_is_just_met(case):
     vessel, lift, response = case
     criteria = [Criterion("relative", 0.2), Criterion("absolute", 0.2)]
-    result = capability(
-        vessel, lift, response, [9.5], [math.radians(60)], criteria, n_seeds=2, duration_s=1500.0
-    )
     model = build_model(vessel, lift)
+    result = capability(model, response, [9.5], [math.radians(60)], criteria, n_seeds=2, duration_s=1500.0)
     for c, criterion in enumerate(criteria):
         hs = result.table.limiting_hs_m[c, 0, 0]
         assert 0.1 < hs < 10
@@ -71,9 +69,8 @@ def test_capability_limit_is_where_the_criterion_is_just_met(case):
 def test_capability_cannot_bracket_gives_a_note_not_a_crash(case):
     vessel, lift, response = case
     criteria = [Criterion("relative", 1e-4), Criterion("absolute", 100.0)]
-    result = capability(
-        vessel, lift, response, [9.5], [math.radians(90)], criteria, n_seeds=1, duration_s=300.0
-    )
+    model = build_model(vessel, lift)
+    result = capability(model, response, [9.5], [math.radians(90)], criteria, n_seeds=1, duration_s=300.0)
     assert result.table.notes[0][0][0] == "limit below 0.1 m"
     assert result.table.notes[1][0][0] == "limit above 10 m"
     assert np.all(np.isnan(result.table.limiting_hs_m))
@@ -81,7 +78,8 @@ def test_capability_cannot_bracket_gives_a_note_not_a_crash(case):
 
 def test_daf_grows_with_wave_height_and_is_one_in_calm_water(case):
     vessel, lift, response = case
-    curve = daf_curve(vessel, lift, response, 9.5, [0.001, 0.5, 1.0, 2.0], n_seeds=2, duration_s=1500.0)
+    model = build_model(vessel, lift)
+    curve = daf_curve(model, response, 9.5, [0.001, 0.5, 1.0, 2.0], n_seeds=2, duration_s=1500.0)
     assert curve.daf[0] == pytest.approx(1.0, abs=0.005)
     assert np.all(np.diff(curve.daf) > 0)
 
@@ -122,7 +120,8 @@ def test_onboard_capability_table_for_the_advisor(case):
     )
 
     vessel, lift, response = case
-    table = capability_table(vessel, lift, response, case_study.hull(), n_seeds=1, duration_s=200.0)
+    model = case_study.load_vessel_data(None).model(lift)
+    table = capability_table(model, response, n_seeds=1, duration_s=200.0)
     assert table.limiting_hs_m.shape == (2, len(ONBOARD_PEAK_PERIODS_S), len(ONBOARD_ENCOUNTER_ANGLES_DEG))
     assert table.hs_limits(9.0, math.radians(90)) is not None
     assert table.lift_config.rope_length_m == lift.rope_length_m

@@ -10,6 +10,7 @@ import pytest
 from hooksim_core import case_study
 from hooksim_core.errors import InputError
 from hooksim_core.hydro.database import linear_response
+from hooksim_core.vessel_data import EstimatedResponseWarning, ResponseSettings
 from hooksim_core.waves.linear_response import closed_form_response
 
 REPO = Path(__file__).resolve().parent.parent
@@ -28,15 +29,17 @@ def test_the_data_files_are_the_package_data() -> None:
         assert (case_study.DATA_DIR / name).is_file(), name
 
 
-def test_the_vessel_records_its_hull_file() -> None:
+def test_the_vessel_file_names_its_hull_and_its_database() -> None:
     vessel = case_study.vessel()
     assert vessel.hull_file == case_study.DATA_DIR / case_study.HULL_FILE
+    assert vessel.hydro_database_file == case_study.DATA_DIR / case_study.HYDRO_DATABASE_FILE
 
 
 def test_sources_name_the_files_as_in_the_source_tree() -> None:
     assert case_study.hull().source == "hooksim_core/data/case_study_hull.offsets"
     assert case_study.hydro_database().source == "<embedded case_study_hydro.npz>"
-    assert case_study.linear_response().source.startswith("hydro database <embedded case_study_hydro.npz>")
+    assert case_study.linear_response().source.startswith("hydro database ")
+    assert case_study.linear_response().source.split()[2].endswith("hooksim_core/data/case_study_hydro.npz")
 
 
 def test_the_response_is_the_databases_for_the_vessel() -> None:
@@ -48,21 +51,26 @@ def test_the_response_is_the_databases_for_the_vessel() -> None:
 
 def test_none_is_the_case_study() -> None:
     data, lift = case_study.load_descriptions(None, None)
-    assert data.is_case_study and data.vessel.name == case_study.vessel().name
+    assert data.vessel.name == case_study.vessel().name
     assert lift.name == case_study.lift().name
     assert data.hull().source == case_study.hull().source
 
 
-def test_a_vessel_file_has_its_own_hull_and_the_closed_form_response(tmp_path: Path) -> None:
-    """A copy of the case-study vessel file is a user's file: the hull it names, the closed-form response
-    (a vessel file names no database yet), whatever its name says."""
+def test_a_vessel_file_has_its_own_files_whatever_its_name_says(tmp_path: Path) -> None:
+    """A copy of the case-study vessel file is a user's file: the hull and the database it names, found
+    next to it; without a database it is refused unless the estimate is asked for."""
     (tmp_path / "hull.offsets").write_bytes((case_study.DATA_DIR / case_study.HULL_FILE).read_bytes())
     path = tmp_path / "ship.toml"
-    path.write_text(VESSEL_TEXT.replace('"case_study_hull.offsets"', '"hull.offsets"'), encoding="utf-8")
+    text = VESSEL_TEXT.replace('"case_study_hull.offsets"', '"hull.offsets"')
+    path.write_text(text.replace('"case_study_hydro.npz"', '"ship.npz"'), encoding="utf-8")
     data = case_study.load_vessel_data(path)
-    assert not data.is_case_study and data.vessel.name == case_study.vessel().name
+    assert data.vessel.name == case_study.vessel().name
     assert data.hull().source == str(tmp_path / "hull.offsets")
-    response = data.linear_response()
+    with pytest.raises(InputError, match="ship.npz: file not found"):
+        data.linear_response()
+    estimate = case_study.load_vessel_data(path, response=ResponseSettings(kind="estimate"))
+    with pytest.warns(EstimatedResponseWarning):
+        response = estimate.linear_response()
     np.testing.assert_array_equal(response.transfer, closed_form_response(data.vessel).transfer)
 
 

@@ -26,7 +26,7 @@ def test_json_per_realisation_and_pooled(tmp_path):
         assert entry["tp_realised_s"] == pytest.approx(9.0, rel=0.05)
         assert entry["hs_realised_m"] == pytest.approx(4 * entry["m0"] ** 0.5)
     assert [e["realisation"] for e in summary["realisations"]] == [0, 1, 2]
-    assert summary["response"].startswith("hydro database <embedded case_study_hydro.npz>")  # as the analyses
+    assert summary["response"].startswith("hydro database hooksim_core/data/case_study_hydro.npz")
     with out.open() as handle:
         rows = list(csv.reader(handle))
     assert tuple(rows[0]) == ("time_s", "elevation_m") + INPUT_CHANNELS

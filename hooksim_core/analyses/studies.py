@@ -12,6 +12,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -19,29 +20,38 @@ import numpy.typing as npt
 from hooksim_core.analyses.capability_search import Criterion, next_wave_height, pooled_rms, velocity_rms
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.analyses.results import dynamic_amplification_factor
-from hooksim_core.hydro.hull import Hull
-from hooksim_core.model.description import GRAVITY_M_S2, Lift, LiftConfig, Vessel
+from hooksim_core.errors import InputError
+from hooksim_core.model.description import GRAVITY_M_S2, LiftConfig
 from hooksim_core.model.dynamics import (
+    BLOCK,
     DEFAULT_DT_S,
+    LANE_STEP_S,
     N_INPUTS,
     N_OUTPUTS,
+    N_STATS,
     STATUS_OK,
     BatchState,
     CoupledModel,
-    build_model,
     integrate,
     integrate_rows,
+    with_lift,
 )
 from hooksim_core.model.frequency_domain import coupled_response, linearise
 from hooksim_core.model.linear import static_equilibrium
+from hooksim_core.progress import RunCost
 from hooksim_core.waves.linear_response import LinearResponse
 from hooksim_core.waves.seaway import SeaState, TimeGrid, WaveComponents
 from hooksim_core.waves.synthesis import (
     DEFAULT_CHUNK_S,
     DIRECT_CHANNELS,
+    INPUT_SIGNALS,
     N_DIRECT,
+    N_SIGNALS,
     BatchSynthesis,
     fft_channel_series,
+    fft_seconds,
+    fft_work_bytes,
+    iter_chunks_bytes,
     signal_coefficients,
 )
 
@@ -50,26 +60,40 @@ DEFAULT_SEED = 0
 ANALYSIS_SPREADING_EXPONENT = 5.0  # cos^2s((theta - mean) / 2), s = 5: about the classic cos^2 spreading
 ANALYSIS_GAMMA = 3.3  # fixed, so that a sea state scales exactly with Hs (no Tp / sqrt(Hs) rule)
 DEFAULT_WARMUP_S = 120.0  # integrated before the statistics start: the start-up transient from rest
+# How a criterion combines the realisations of a sea state: "rms" the pooled RMS (root of the mean variance),
+# "every-seed" the largest RMS of any one realisation (every realisation must pass).
+Pooling = Literal["rms", "every-seed"]
+POOLINGS: tuple[Pooling, ...] = ("rms", "every-seed")
 SYNTHESIS_BLOCK = 32  # realisations synthesised together (two of the kernel's 16-lane blocks)
 
 Progress = Callable[[float], None]  # called with the fraction done, 0 .. 1
-
-
-def analysis_model(vessel: Vessel, lift: Lift, hull: Hull | None = None) -> CoupledModel:
-    """The model the analyses integrate: with a hull, the righting lever in the equivalent wave
-    (``hydrostatics.lever_table``, from the on-disk cache of ``hydro.lever_cache`` or built, about 2 s);
-    without, the vessel's calm-water GZ curve."""
-    if hull is None:
-        return build_model(vessel, lift)
-    from hooksim_core.hydro.lever_cache import cached_lever_table
-
-    return build_model(vessel, lift, **cached_lever_table(hull, vessel).model_kwargs())
 
 
 def _chunk_and_warmup_steps(dt_s: float, warmup_s: float) -> tuple[int, int]:
     """Steps per synthesis chunk, and the warm-up rounded up to whole chunks [steps]."""
     chunk_steps = max(1, int(round(DEFAULT_CHUNK_S / dt_s)))
     return chunk_steps, math.ceil(warmup_s / dt_s / chunk_steps) * chunk_steps
+
+
+def _seaway_grid(duration_s: float, dt_s: float, warmup_s: float) -> tuple[int, int, int, TimeGrid]:
+    """:func:`run_seaway`'s steps per chunk, warm-up steps, kept steps and time grid."""
+    chunk_steps, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
+    keep_steps = max(1, int(round(duration_s / dt_s)))
+    return chunk_steps, warm_steps, keep_steps, TimeGrid.for_duration((warm_steps + keep_steps) * dt_s, dt_s)
+
+
+def _study_grid(duration_s: float, dt_s: float, warmup_s: float) -> tuple[int, TimeGrid]:
+    """The warm-up steps and the time grid of :func:`capability` and :func:`daf_curve`."""
+    _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
+    return warm_steps, TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
+
+
+LANE_BYTES = 8 * (N_STATS + 9) + 40  # an integrator lane's state and statistics, and its entry in a list
+
+
+def _lane_seconds(n_lanes: int, n_steps: int) -> float:
+    """Rough wall time of integrating ``n_lanes`` lanes (in blocks of BLOCK) for ``n_steps`` [s]."""
+    return LANE_STEP_S * BLOCK * math.ceil(n_lanes / BLOCK) * n_steps
 
 
 def _start_states(model: CoupledModel, n: int) -> BatchState:
@@ -127,9 +151,7 @@ def run_seaway(
     start = time.perf_counter()
     realisations = [int(r) for r in realisations]
     n = len(realisations)
-    chunk_steps, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
-    keep_steps = max(1, int(round(duration_s / dt_s)))
-    grid = TimeGrid.for_duration((warm_steps + keep_steps) * dt_s, dt_s)
+    chunk_steps, warm_steps, keep_steps, grid = _seaway_grid(duration_s, dt_s, warmup_s)
     synthesis = BatchSynthesis(response, sea_state, model.vessel.length_pp_m, seed, grid)
     outputs = np.full((n, keep_steps, N_OUTPUTS), np.nan) if record else None
     elevation = np.full((n, keep_steps), np.nan) if record else None
@@ -174,6 +196,24 @@ def run_seaway(
     )
 
 
+def run_seaway_cost(
+    n_realisations: int,
+    duration_s: float,
+    dt_s: float = DEFAULT_DT_S,
+    record: bool = False,
+    warmup_s: float = DEFAULT_WARMUP_S,
+) -> RunCost:
+    """What :func:`run_seaway` needs (its arguments): the series of a block of SYNTHESIS_BLOCK realisations
+    over the whole run, and with ``record`` the recorded outputs and elevation (n_realisations, n_steps)."""
+    _, _, keep_steps, grid = _seaway_grid(duration_s, dt_s, warmup_s)
+    n = int(n_realisations)
+    memory = iter_chunks_bytes(grid, n, DEFAULT_CHUNK_S, SYNTHESIS_BLOCK, elevation=record) + n * LANE_BYTES
+    if record:
+        memory += 8 * (n * keep_steps * (N_OUTPUTS + 1) + keep_steps)
+    n_signals = N_SIGNALS if record else len(INPUT_SIGNALS)
+    return RunCost(memory, fft_seconds(grid, n, n_signals) + _lane_seconds(n, grid.n_steps))
+
+
 @dataclass(frozen=True)
 class CapabilityResult:
     """A capability diagram and what it cost.
@@ -199,8 +239,7 @@ class CapabilityResult:
 
 
 def capability(
-    vessel: Vessel,
-    lift: Lift,
+    model: CoupledModel,
     response: LinearResponse,
     peak_periods_s: npt.ArrayLike,
     encounter_angles_rad: npt.ArrayLike,
@@ -213,12 +252,13 @@ def capability(
     spreading_exponent: float | None = ANALYSIS_SPREADING_EXPONENT,
     gamma: float = ANALYSIS_GAMMA,
     warmup_s: float = DEFAULT_WARMUP_S,
+    pooling: Pooling = "rms",
     cells_per_group: int = 6,
-    model: CoupledModel | None = None,
     progress: Progress | None = None,
 ) -> CapabilityResult:
-    """Limiting Hs per (criterion, Tp, encounter angle): the search of :func:`capability.next_wave_height`
-    on the pooled load-velocity RMS of ``n_seeds`` realisations of ``duration_s`` each.
+    """Limiting Hs per (criterion, Tp, encounter angle) of ``model`` (its vessel, lift and righting lever):
+    the search of :func:`capability.next_wave_height` on the load-velocity RMS of ``n_seeds`` realisations
+    of ``duration_s`` each after ``warmup_s``, pooled (``pooling``, :data:`POOLINGS`).
 
     Cells advance in lockstep, a group of ``cells_per_group`` (Tp, mu) cells at a time: the seaway of each
     cell is synthesised once at Hs = 1 m and held in memory (15 MB per realisation of 10,000 s), and
@@ -227,15 +267,16 @@ def capability(
     violation of every criterion at that Hs.
     """
     start = time.perf_counter()
-    model = build_model(vessel, lift) if model is None else model
+    if pooling not in POOLINGS:
+        raise InputError(f"pooling {pooling!r}: must be one of {', '.join(POOLINGS)}")
+    vessel, lift = model.vessel, model.lift
     periods = np.asarray(peak_periods_s, dtype=float)
     angles = np.mod(np.asarray(encounter_angles_rad, dtype=float), 2 * math.pi)
     n_c, n_t, n_m = len(criteria), len(periods), len(angles)
     limits = np.full((n_c, n_t, n_m), np.nan)
     notes = np.full((n_c, n_t, n_m), "", dtype=object)
     evaluations = np.zeros((n_c, n_t, n_m), dtype=int)
-    _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
-    grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
+    warm_steps, grid = _study_grid(duration_s, dt_s, warmup_s)
     cells = [(t, m) for t in range(n_t) for m in range(n_m)]
     simulations = 0
     # The group's seaways at Hs = 1 m, one row per (cell, seed), in one buffer that every group reuses
@@ -265,7 +306,7 @@ def capability(
             )
             if not wanted:
                 break
-            values = _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
+            values = _evaluate(model, signals, wanted, n_seeds, grid, warm_steps, dt_s, pooling)
             simulations += len(wanted) * n_seeds
             for (c, t, m), outcome in list(pending.items()):
                 if outcome.next_hs_m is None:
@@ -302,11 +343,33 @@ def capability(
             "spreading_s": spreading_exponent,  # the file format's key
             "gamma": gamma,
             "tol_m": tol_m,
+            "pooling": pooling,
         },
     )
     return CapabilityResult(
         table, simulations, evaluations, simulations * grid.n_steps * dt_s, time.perf_counter() - start
     )
+
+
+CAPABILITY_EVALUATIONS_PER_CELL = 5  # about how many Hs values a cell's search integrates (for estimates)
+
+
+def capability_cost(
+    n_cells: int,
+    n_seeds: int,
+    duration_s: float = 10_000.0,
+    dt_s: float = DEFAULT_DT_S,
+    warmup_s: float = DEFAULT_WARMUP_S,
+    cells_per_group: int = 6,
+) -> RunCost:
+    """What :func:`capability` needs for ``n_cells`` (Tp, mu) cells (its other arguments): the input series
+    of a group of cells, all seeds, over the whole run; the time from CAPABILITY_EVALUATIONS_PER_CELL."""
+    _, grid = _study_grid(duration_s, dt_s, warmup_s)
+    rows = min(cells_per_group, n_cells) * n_seeds
+    memory = 8 * rows * N_INPUTS * grid.n_fft + fft_work_bytes(grid, n_seeds, N_INPUTS)
+    lanes = CAPABILITY_EVALUATIONS_PER_CELL * n_seeds
+    seconds = n_cells * (fft_seconds(grid, n_seeds, N_INPUTS) + lanes * LANE_STEP_S * grid.n_steps)
+    return RunCost(memory, seconds)
 
 
 # A group's integrator input series at Hs = 1 m, one row per (cell, seed), and each (t, m) cell's position.
@@ -346,19 +409,22 @@ def _evaluate(
     grid: TimeGrid,
     warm_steps: int,
     dt_s: float,
+    pooling: Pooling,
 ) -> dict[tuple[int, int, float], dict[str, float]]:
-    """Pooled RMS (relative, absolute) for each (t, m, hs) in ``wanted``; inf where a realisation diverged."""
+    """The RMS (relative, absolute) over the seeds, pooled, for each (t, m, hs) in ``wanted``; inf where a
+    realisation diverged."""
     state = _batched_run(model, signals, wanted, n_seeds, grid, warm_steps, dt_s)
     failed = state.status != STATUS_OK
     rel = velocity_rms(state.stats, "relative")
     ab = velocity_rms(state.stats, "absolute")
+    pool = pooled_rms if pooling == "rms" else (lambda rms: float(np.max(rms)))
     result: dict[tuple[int, int, float], dict[str, float]] = {}
     for i, key in enumerate(wanted):
         lanes = slice(i * n_seeds, (i + 1) * n_seeds)
         broke = bool(np.any(failed[lanes]))
         result[key] = {
-            "relative": math.inf if broke else pooled_rms(rel[lanes]),
-            "absolute": math.inf if broke else pooled_rms(ab[lanes]),
+            "relative": math.inf if broke else pool(rel[lanes]),
+            "absolute": math.inf if broke else pool(ab[lanes]),
         }
     return result
 
@@ -415,19 +481,20 @@ def _peaks(
 
 
 def roll_rao(
-    vessel: Vessel,
-    lift: Lift,
+    model: CoupledModel,
     response: LinearResponse,
     omega_rad_s: npt.NDArray[np.float64] | None = None,
     mu_rad: float = math.pi / 2,
 ) -> RollRao:
-    """The linearised roll RAO per unit wave slope with and without the load (the paper's Fig. 5)."""
+    """The linearised roll RAO per unit wave slope of ``model`` with and without its load (the paper's
+    Fig. 5), linearised about the static equilibrium in calm water: of a righting lever in waves only its
+    calm-water slope enters (the wave's effect on the lever is not linear in the wave)."""
     w = np.linspace(0.2, 1.2, 1001) if omega_rad_s is None else np.asarray(omega_rad_s, dtype=float)
-    transfer = input_transfer(response, w, mu_rad, vessel.length_pp_m)
+    transfer = input_transfer(response, w, mu_rad, model.vessel.length_pp_m)
     slope = w**2 / GRAVITY_M_S2
     curves = []
-    for chosen in (lift, lift.without_load()):
-        phi = coupled_response(linearise(build_model(vessel, chosen)), w, transfer)[0]
+    for chosen in (model, with_lift(model, model.lift.without_load())):
+        phi = coupled_response(linearise(chosen), w, transfer)[0]
         curves.append(np.abs(phi) / slope)
     return RollRao(w, curves[0], curves[1], _peaks(w, curves[0]), _peaks(w, curves[1]))
 
@@ -453,8 +520,7 @@ class DafCurve:
 
 
 def daf_curve(
-    vessel: Vessel,
-    lift: Lift,
+    model: CoupledModel,
     response: LinearResponse,
     peak_period_s: float,
     hs_m: Sequence[float],
@@ -466,13 +532,12 @@ def daf_curve(
     spreading_exponent: float | None = ANALYSIS_SPREADING_EXPONENT,
     gamma: float = ANALYSIS_GAMMA,
     warmup_s: float = DEFAULT_WARMUP_S,
-    model: CoupledModel | None = None,
 ) -> DafCurve:
-    """DAF for each Hs, every Hs from the same seaways rescaled (one batched integration per period)."""
+    """DAF of ``model`` for each Hs, every Hs from the same seaways rescaled (one batched integration per
+    period)."""
     start = time.perf_counter()
-    model = build_model(vessel, lift) if model is None else model
-    _, warm_steps = _chunk_and_warmup_steps(dt_s, warmup_s)
-    grid = TimeGrid.for_duration(warm_steps * dt_s + duration_s, dt_s)
+    vessel, lift = model.vessel, model.lift
+    warm_steps, grid = _study_grid(duration_s, dt_s, warmup_s)
     sea = SeaState(1.0, float(peak_period_s), float(mu_rad), spreading_exponent, gamma)
     series = BatchSynthesis(response, sea, vessel.length_pp_m, seed, grid).channel_series(range(n_seeds))
     signals = (series, {(0, 0): 0})
@@ -489,33 +554,46 @@ def daf_curve(
     )
 
 
+def daf_cost(
+    n_periods: int,
+    n_hs: int,
+    n_seeds: int,
+    duration_s: float = 10_000.0,
+    dt_s: float = DEFAULT_DT_S,
+    warmup_s: float = DEFAULT_WARMUP_S,
+) -> RunCost:
+    """What ``n_periods`` calls of :func:`daf_curve` need (its other arguments): the input series of the
+    seeds over the whole run, one period at a time."""
+    _, grid = _study_grid(duration_s, dt_s, warmup_s)
+    memory = 8 * n_seeds * N_INPUTS * grid.n_fft + fft_work_bytes(grid, n_seeds, N_INPUTS)
+    memory += n_hs * n_seeds * LANE_BYTES
+    seconds = fft_seconds(grid, n_seeds, N_INPUTS) + _lane_seconds(n_hs * n_seeds, grid.n_steps)
+    return RunCost(memory, n_periods * seconds)
+
+
 ONBOARD_PEAK_PERIODS_S = (5.0, 7.0, 9.0, 11.0, 13.0, 15.0)
 ONBOARD_ENCOUNTER_ANGLES_DEG = tuple(range(0, 360, 15))
 
 
 def capability_table(
-    vessel: Vessel,
-    lift: Lift,
+    model: CoupledModel,
     response: LinearResponse,
-    hull: Hull | None,
     progress: Progress | None = None,
     n_seeds: int = 3,
     duration_s: float = 3000.0,
 ) -> CapabilityTable:
     """A capability table for a lift configuration met on board (what the ROS advisor computes when the
     lift changes to one without a table): both paper criteria at 0.2 m/s, Tp 5 .. 15 s, every 15 deg,
-    shorter runs than a planning study (3 x 3000 s, about a minute on two cores).  ``response``: the
-    vessel's linear response; ``hull``: for the righting lever in waves (None: the calm-water GZ curve)."""
+    shorter runs than a planning study (3 x 3000 s, about a minute on two cores).  ``model``: the vessel,
+    the lift and the righting lever (``VesselData.model``); ``response``: the vessel's linear response."""
     result = capability(
-        vessel,
-        lift,
+        model,
         response,
         ONBOARD_PEAK_PERIODS_S,
         np.radians(ONBOARD_ENCOUNTER_ANGLES_DEG),
         [Criterion("relative", 0.2), Criterion("absolute", 0.2)],
         n_seeds=n_seeds,
         duration_s=duration_s,
-        model=analysis_model(vessel, lift, hull),
         progress=progress,
     )
     result.table.provenance.update({"command": "hooksim_core.analyses.studies.capability_table (onboard)"})

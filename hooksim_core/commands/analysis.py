@@ -10,15 +10,33 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hooksim_core.cli import add_description_args, finite_float, load_descriptions, positive_float, print_json
+from hooksim_core.cli import (
+    add_description_args,
+    add_model_args,
+    angle_deg,
+    bounded_float,
+    check_capability,
+    check_daf,
+    check_simulate,
+    list_of,
+    load_descriptions,
+    nonnegative_int,
+    peak_period_s,
+    positive_float,
+    positive_int,
+    print_json,
+    time_step,
+    wave_height_m,
+)
 from hooksim_core.errors import InputError
 
 if TYPE_CHECKING:
-    from hooksim_core.case_study import VesselData
-    from hooksim_core.model.description import Lift
-    from hooksim_core.model.dynamics import CoupledModel
     from hooksim_core.progress import ProgressBar
+    from hooksim_core.vessel_data import VesselData
     from hooksim_core.waves.seaway import SeaState
+
+
+MAX_WARMUP_S = 86_400.0  # a day: far beyond any start-up transient
 
 
 def number_list(text: str, wrap_360: bool = False) -> list[float]:
@@ -47,17 +65,17 @@ def _headings(text: str) -> list[float]:
     return number_list(text, wrap_360=True)
 
 
-def _model(args: argparse.Namespace, data: VesselData, lift: Lift) -> CoupledModel:
-    """The analysis model: the equivalent-wave lever table when the vessel has a hull and --lever waves."""
-    from hooksim_core.analyses.studies import analysis_model
-
-    return analysis_model(data.vessel, lift, data.hull() if args.lever == "waves" else None)
-
-
 def _progress(label: str, quiet: bool) -> ProgressBar:
     from hooksim_core.progress import ProgressBar
 
     return ProgressBar(label, enabled=not quiet)
+
+
+def _say_model(data: VesselData, args: argparse.Namespace) -> None:
+    """The one line that says which response and lever a run uses (on stderr with --json)."""
+    import sys
+
+    print(data.describe(), file=sys.stderr if getattr(args, "json", False) else sys.stdout, flush=True)
 
 
 def _sea_state(hs: float, tp: float, heading_deg: float, args: argparse.Namespace) -> SeaState:
@@ -73,23 +91,27 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from hooksim_core.model.dynamics import OUTPUT_CHANNELS
 
     data, lift = load_descriptions(args)
+    check_simulate(args)
     sea = _sea_state(args.hs, args.tp, args.heading_deg, args)
     record = bool(args.out or args.plot)
     if args.out and not args.out.endswith((".csv", ".npz")):
         raise InputError(f"--out {args.out}: use FILE.csv (one seed) or FILE.npz (any number of seeds)")
     if args.out and args.out.endswith(".csv") and args.seeds != 1:
         raise InputError(f"--out {args.out}: a CSV file holds one realisation; use --seeds 1 or FILE.npz")
+    model, response = data.model(lift), data.linear_response()
+    _say_model(data, args)
     bar = _progress("simulate", args.quiet)
     start = time.perf_counter()
     run = run_seaway(
-        _model(args, data, lift),
-        data.linear_response(),
+        model,
+        response,
         sea,
         range(args.seeds),
         args.duration,
         args.dt,
         args.seed,
         record=record,
+        warmup_s=args.warmup_s,
         progress=bar,
     )
     bar.close()
@@ -100,6 +122,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         "divergence": run.divergence,
         "simulated_s": run.simulated_s,
         "wall_s": time.perf_counter() - start,
+        "model": data.provenance(),
     }
     if record:
         time_s, outputs, elevation_m = run.time_s, run.outputs, run.elevation_m
@@ -145,7 +168,6 @@ def cmd_rao(args: argparse.Namespace) -> int:
     import dataclasses
 
     from hooksim_core.analyses.studies import roll_rao
-    from hooksim_core.model.dynamics import build_model
     from hooksim_core.model.linear import natural_modes
 
     data, lift = load_descriptions(args)
@@ -155,8 +177,11 @@ def cmd_rao(args: argparse.Namespace) -> int:
             raise InputError(f"--tugger-damping {args.tugger_damping} is out of range: 0 .. 2 of critical")
         lift = dataclasses.replace(lift, tugger_damping_ratio=args.tugger_damping)
     omega = np.linspace(args.omega_min, args.omega_max, 1201)
-    rao = roll_rao(vessel, lift, data.linear_response(), omega, math.radians(args.heading_deg))
+    model = data.model(lift)
+    rao = roll_rao(model, data.linear_response(), omega, math.radians(args.heading_deg))
+    _say_model(data, args)
     result = {
+        "model": data.provenance(),
         "heading_deg": args.heading_deg,
         "omega_rad_s": rao.omega_rad_s.tolist(),
         "rao_without_load": rao.without_load.tolist(),
@@ -168,7 +193,7 @@ def cmd_rao(args: argparse.Namespace) -> int:
     if args.plot:
         from hooksim_core.analyses.plots import plot_roll_rao
 
-        modes = natural_modes(build_model(vessel, lift)).frequencies_rad_s
+        modes = natural_modes(model).frequencies_rad_s
         markers = {
             "sqrt(g GM / I_xx)": vessel.roll_natural_frequency_rad_s,
             "sqrt(g / l)": lift.pendulum_frequency_rad_s,
@@ -204,15 +229,17 @@ def cmd_capability(args: argparse.Namespace) -> int:
     from hooksim_core.io.capability_table import write_capability_table
 
     data, lift = load_descriptions(args)
+    check_capability(args)
     vessel = data.vessel
     criteria = [Criterion.parse(c) for c in (args.criterion or ["relative:0.2", "absolute:0.2"])]
     if not args.tol_m > 0:
         raise InputError(f"--tol-m {args.tol_m} must be > 0 [m]")
+    model, response = data.model(lift), data.linear_response()
+    _say_model(data, args)
     bar = _progress("capability", args.quiet)
     result = capability(
-        vessel,
-        lift,
-        data.linear_response(),
+        model,
+        response,
         args.tp,
         np.radians(args.headings_deg),
         criteria,
@@ -223,11 +250,13 @@ def cmd_capability(args: argparse.Namespace) -> int:
         seed=args.seed,
         spreading_exponent=None if args.spreading <= 0 else args.spreading,
         gamma=args.gamma,
+        warmup_s=args.warmup_s,
+        pooling=args.pooling,
         progress=bar,
     )
     bar.close()
     table = result.table
-    table.provenance.update({"command": "hooksim capability", "wall_s": result.wall_s})
+    table.provenance.update({**data.provenance(), "command": "hooksim capability", "wall_s": result.wall_s})
     if args.out:
         write_capability_table(table, args.out)
     if args.plot:
@@ -247,6 +276,7 @@ def cmd_capability(args: argparse.Namespace) -> int:
         "simulations": result.simulations,
         "simulated_s": result.simulated_s,
         "wall_s": result.wall_s,
+        "provenance": table.provenance,
     }
     if args.json:
         print_json(summary)
@@ -270,16 +300,15 @@ def cmd_daf(args: argparse.Namespace) -> int:
     from hooksim_core.analyses.studies import daf_curve
 
     data, lift = load_descriptions(args)
-    vessel = data.vessel
+    check_daf(args)
+    model, response = data.model(lift), data.linear_response()
+    _say_model(data, args)
     bar = _progress("daf", args.quiet)
-    model = _model(args, data, lift)
-    response = data.linear_response()
     curves = []
     for i, tp in enumerate(args.tp):
         curves.append(
             daf_curve(
-                vessel,
-                lift,
+                model,
                 response,
                 tp,
                 args.hs,
@@ -290,7 +319,7 @@ def cmd_daf(args: argparse.Namespace) -> int:
                 args.seed,
                 None if args.spreading <= 0 else args.spreading,
                 args.gamma,
-                model=model,
+                args.warmup_s,
             )
         )
         bar((i + 1) / len(args.tp))
@@ -305,6 +334,7 @@ def cmd_daf(args: argparse.Namespace) -> int:
         "daf": {f"{c.peak_period_s:g}": [None if math.isnan(v) else v for v in c.daf] for c in curves},
         "simulated_s": sum(c.simulated_s for c in curves),
         "wall_s": sum(c.wall_s for c in curves),
+        "model": data.provenance(),
     }
     if args.json:
         print_json(result)
@@ -318,38 +348,54 @@ def cmd_daf(args: argparse.Namespace) -> int:
 
 
 def _add_seaway_args(parser: argparse.ArgumentParser, seeds: int, duration: float) -> None:
-    from hooksim_core.analyses.studies import ANALYSIS_GAMMA, ANALYSIS_SPREADING_EXPONENT, DEFAULT_SEED
+    from hooksim_core.analyses.studies import (
+        ANALYSIS_GAMMA,
+        ANALYSIS_SPREADING_EXPONENT,
+        DEFAULT_SEED,
+        DEFAULT_WARMUP_S,
+    )
     from hooksim_core.model.dynamics import DEFAULT_DT_S
+    from hooksim_core.waves.spectra import GAMMA_RANGE
 
     parser.add_argument(
-        "--seeds", type=int, default=seeds, help=f"realisations per sea state (default {seeds})"
+        "--seeds", type=positive_int, default=seeds, help=f"realisations per sea state (default {seeds})"
     )
     parser.add_argument(
         "--duration", type=positive_float, default=duration, help="simulated time per realisation [s]"
     )
     parser.add_argument(
-        "--seed", type=int, default=DEFAULT_SEED, help="random seed of the seaway realisations"
+        "--seed", type=nonnegative_int, default=DEFAULT_SEED, help="random seed of the seaway realisations"
     )
     parser.add_argument(
         "--spreading",
-        type=finite_float,
+        type=bounded_float(0.0, 1000.0, "-"),
         default=ANALYSIS_SPREADING_EXPONENT,
-        help=f"cos-2s spreading exponent s [-] (0: long-crested); default {ANALYSIS_SPREADING_EXPONENT:g}",
+        help="cos-2s spreading exponent s [-], 0 .. 1000 (0: long-crested); "
+        f"default {ANALYSIS_SPREADING_EXPONENT:g}",
     )
     parser.add_argument(
-        "--gamma", type=positive_float, default=ANALYSIS_GAMMA, help="JONSWAP peak enhancement [-]"
+        "--gamma",
+        type=bounded_float(*GAMMA_RANGE, "-"),
+        default=ANALYSIS_GAMMA,
+        help=f"JONSWAP peak enhancement [-], {GAMMA_RANGE[0]:g} .. {GAMMA_RANGE[1]:g}",
     )
-    parser.add_argument("--dt", type=positive_float, default=DEFAULT_DT_S, help="integration time step [s]")
     parser.add_argument(
-        "--lever",
-        choices=("waves", "calm"),
-        default="waves",
-        help="righting lever: in the equivalent wave (needs the vessel's hull) or the calm-water GZ curve",
+        "--dt", type=time_step, default=DEFAULT_DT_S, help="integration time step [s], 0.001 .. 1"
+    )
+    parser.add_argument(
+        "--warmup-s",
+        type=bounded_float(0.0, MAX_WARMUP_S, "s"),
+        default=DEFAULT_WARMUP_S,
+        help="simulated before the statistics start, from rest (rounded up to whole 30 s synthesis chunks) "
+        f"[s] (default {DEFAULT_WARMUP_S:g})",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_model_args(parser)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    from hooksim_core.analyses.studies import POOLINGS
+
     simulate = sub.add_parser(
         "simulate",
         help="time-domain runs in one sea state",
@@ -358,11 +404,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "load swing [deg], max rope tension [N] and max foundation bending moment [N m].",
     )
     add_description_args(simulate)
-    simulate.add_argument("--hs", type=positive_float, required=True, help="significant wave height [m]")
-    simulate.add_argument("--tp", type=positive_float, required=True, help="peak period [s]")
+    simulate.add_argument("--hs", type=wave_height_m, required=True, help="significant wave height [m]")
+    simulate.add_argument("--tp", type=peak_period_s, required=True, help="peak period [s], 1 .. 30")
     simulate.add_argument(
         "--heading-deg",
-        type=finite_float,
+        type=angle_deg,
         required=True,
         help="encounter angle of the mean wave direction [deg]: 0 from astern, 90 beam from starboard, "
         "180 head seas",
@@ -380,18 +426,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         "with and without the load, and its peaks [rad/s] (the paper's Fig. 5).",
     )
     add_description_args(rao)
+    rao.add_argument("--heading-deg", type=angle_deg, default=90.0, help="encounter angle [deg] (default 90)")
     rao.add_argument(
-        "--heading-deg", type=finite_float, default=90.0, help="encounter angle [deg] (default 90)"
-    )
-    rao.add_argument(
-        "--tugger-damping", type=finite_float, help="tugger damping as a fraction of critical [-]"
+        "--tugger-damping",
+        type=bounded_float(0.0, 2.0, "-"),
+        help="tugger damping as a fraction of critical [-], 0 .. 2",
     )
     rao.add_argument("--no-load", action="store_true", help="only the ship without the load")
-    rao.add_argument("--omega-min", type=positive_float, default=0.2, help="lowest frequency [rad/s]")
-    rao.add_argument("--omega-max", type=positive_float, default=1.2, help="highest frequency [rad/s]")
+    frequency = bounded_float(0.0, 10.0, "rad/s", low_open=True)
+    rao.add_argument("--omega-min", type=frequency, default=0.2, help="lowest frequency [rad/s], up to 10")
+    rao.add_argument("--omega-max", type=frequency, default=1.2, help="highest frequency [rad/s], up to 10")
     rao.add_argument("--plot", metavar="FILE.png", help="the RAO curves (Fig. 5)")
     rao.add_argument("--json", action="store_true", help="print JSON (peaks; with --full also the curves)")
     rao.add_argument("--full", action="store_true", help="with --json: include the curves")
+    add_model_args(rao)
     rao.set_defaults(handler=cmd_rao)
 
     cap = sub.add_parser(
@@ -402,11 +450,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_description_args(cap)
     cap.add_argument(
-        "--tp", type=number_list, default=[7.0, 9.5, 12.0], help="peak periods [s], e.g. 7,9.5,12"
+        "--tp", type=list_of(peak_period_s), default=[7.0, 9.5, 12.0], help="peak periods [s], e.g. 7,9.5,12"
     )
     cap.add_argument(
         "--headings-deg",
-        type=_headings,
+        type=list_of(angle_deg, wrap_360=True),
         default=list(range(0, 360, 10)),
         help="encounter angles [deg], e.g. 0:360:10 (360 = 0 is dropped)",
     )
@@ -416,7 +464,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="NAME:LIMIT",
         help="relative:LIMIT or absolute:LIMIT, RMS load velocity [m/s]; repeatable (default both at 0.2)",
     )
-    cap.add_argument("--tol-m", type=finite_float, default=0.01, help="accuracy of the limiting Hs [m]")
+    cap.add_argument(
+        "--tol-m",
+        type=bounded_float(0.0, 1.0, "m", low_open=True),
+        default=0.01,
+        help="accuracy of the limiting Hs [m], up to 1",
+    )
+    cap.add_argument(
+        "--pooling",
+        choices=POOLINGS,
+        default=POOLINGS[0],
+        help="how a criterion combines the seeds: rms = the pooled RMS over all seeds, every-seed = every "
+        "seed's own RMS must pass (the largest counts) (default rms)",
+    )
     _add_seaway_args(cap, seeds=5, duration=10_000.0)
     cap.add_argument("--out", metavar="TABLE.json", help="write the capability table (hooksim-capability/1)")
     cap.add_argument("--plot", metavar="FILE.png", help="polar plots, one per criterion (Figs. 6 and 7)")
@@ -430,12 +490,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "per peak period (the paper's Eq. 23 and Fig. 8).",
     )
     add_description_args(daf)
-    daf.add_argument("--tp", type=number_list, default=[7.0, 9.5, 12.0], help="peak periods [s]")
+    daf.add_argument("--tp", type=list_of(peak_period_s), default=[7.0, 9.5, 12.0], help="peak periods [s]")
+    daf.add_argument("--heading-deg", type=angle_deg, default=90.0, help="encounter angle [deg] (default 90)")
     daf.add_argument(
-        "--heading-deg", type=finite_float, default=90.0, help="encounter angle [deg] (default 90)"
-    )
-    daf.add_argument(
-        "--hs", type=number_list, default=number_list("0.5:3.0:0.5"), help="Hs values [m], e.g. 0.5:3.0:0.5"
+        "--hs",
+        type=list_of(wave_height_m),
+        default=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+        help="Hs values [m], e.g. 0.5:3.0:0.5",
     )
     _add_seaway_args(daf, seeds=5, duration=10_000.0)
     daf.add_argument("--plot", metavar="FILE.png", help="DAF [%%] vs Hs (Fig. 8)")

@@ -121,6 +121,7 @@ def cmd_compute(args: argparse.Namespace) -> int:
         raise InputError(f"--omega-max {args.omega_max} must be above --omega-min {args.omega_min} [rad/s]")
     if args.n_omega < 2:
         raise InputError(f"--n-omega {args.n_omega} must be >= 2")
+    _check_write_vessel(args)
     vessel = _vessel(args)
     sections = _hull_sections(args, vessel)
     omega = np.linspace(args.omega_min, args.omega_max, args.n_omega)
@@ -167,14 +168,32 @@ def cmd_compute(args: argparse.Namespace) -> int:
         f"{mesh['lid_panels']} lid panels, {db.provenance['wall_time_s']:.0f} s",
         file=sys.stderr if args.quiet else sys.stdout,
     )
+    _write_vessel(args, str(path))
     return 0
 
 
 def _load_db(args: argparse.Namespace) -> HydroDatabase:
-    from hooksim_core import case_study
+    """--db, else the database the vessel file (default: the case study's) names."""
+    from hooksim_core.case_study import load_vessel_data
     from hooksim_core.io.hydro_npz import load_database
 
-    return case_study.hydro_database() if args.db is None else load_database(args.db)
+    return load_vessel_data(args.vessel).hydro_database() if args.db is None else load_database(args.db)
+
+
+def _check_write_vessel(args: argparse.Namespace) -> None:
+    """--write-vessel needs a vessel file (checked before the long work)."""
+    if args.write_vessel and args.vessel is None:
+        raise InputError("--write-vessel needs --vessel FILE: the vessel file to name the database in")
+
+
+def _write_vessel(args: argparse.Namespace, database: str) -> None:
+    """--write-vessel: the vessel file names the database just written."""
+    if not args.write_vessel:
+        return
+    from hooksim_core.io.toml import write_vessel_database_file
+
+    written = write_vessel_database_file(args.vessel, database)
+    print(f"{args.vessel}: [hydrodynamics] database_file = {written!r}")
 
 
 def cmd_info(args: argparse.Namespace) -> int:
@@ -271,6 +290,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_import(args: argparse.Namespace) -> int:
     from hooksim_core.io.hydro_npz import save_database
 
+    _check_write_vessel(args)
     vessel = _vessel(args)
     mass = _mass_matrix(args, vessel)
     if args.wamit:
@@ -293,6 +313,7 @@ def cmd_import(args: argparse.Namespace) -> int:
         db = read_netcdf(args.capytaine, mass_matrix=mass, cg_m=args.cg_m)
     path = save_database(db, args.out)
     print(f"wrote {path}: {db.n_omega} frequencies, {db.n_heading} headings, referred to the CG")
+    _write_vessel(args, str(path))
     return 0
 
 
@@ -317,7 +338,18 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     def db_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
-            "--db", metavar="FILE.npz", help="database (hooksim-hydro/1 npz); default: the shipped case study"
+            "--db",
+            metavar="FILE.npz",
+            help="database (hooksim-hydro/1 npz); default: the one the vessel file names in "
+            "[hydrodynamics] database_file (the case study's without --vessel)",
+        )
+
+    def write_vessel_arg(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--write-vessel",
+            action="store_true",
+            help="also set [hydrodynamics] database_file of the --vessel file to the database written "
+            "(relative to the vessel file; the rest of the file is kept)",
         )
 
     def roll_amplitude_arg(p: argparse.ArgumentParser) -> None:
@@ -348,6 +380,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     vessel_arg(compute)
     compute.add_argument("--out", required=True, metavar="DB.npz", help="database file to write (npz)")
+    write_vessel_arg(compute)
     compute.add_argument(
         "--hull",
         default="vessel",
@@ -436,6 +469,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     source.add_argument("--capytaine", metavar="FILE.nc", help="Capytaine NetCDF (needs hooksim[hydro])")
     imp.add_argument("--out", required=True, metavar="DB.npz", help="database file to write (npz)")
     vessel_arg(imp)
+    write_vessel_arg(imp)
     radii_arg(imp)
     imp.add_argument(
         "--origin-m",

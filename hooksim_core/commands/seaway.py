@@ -10,10 +10,21 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from hooksim_core.cli import positive_float, print_json
+from hooksim_core.cli import (
+    add_model_args,
+    angle_deg,
+    check_run_size,
+    load_vessel,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+    print_json,
+    time_step,
+)
 from hooksim_core.errors import InputError
 
 if TYPE_CHECKING:
+    from hooksim_core.progress import RunCost
     from hooksim_core.waves.seaway import SeaState
 
 _SPECTRUM_NAMES = {"jonswap": "jonswap", "pierson-moskowitz": "pierson_moskowitz", "pm": "pierson_moskowitz"}
@@ -31,7 +42,7 @@ def _sea_state(args: argparse.Namespace) -> SeaState:
     from hooksim_core.waves.seaway import SeaState
 
     spectrum = _SPECTRUM_NAMES[args.spectrum]
-    heading = math.radians(args.heading_deg) if math.isfinite(args.heading_deg) else args.heading_deg
+    heading = math.radians(args.heading_deg)
     if args.ts is not None:
         if spectrum != "jonswap":
             raise InputError(
@@ -64,6 +75,25 @@ def _stats(
         "hs_realised_std_m": float(np.std(4.0 * np.sqrt(m0), ddof=1)) if len(m0) > 1 else 0.0,
     }
     return per, pooled, (omega, density)
+
+
+def seaway_cost(n_realisations: int, duration_s: float, dt_s: float, out: bool) -> RunCost:
+    """What :func:`cmd_seaway` needs: the elevation of every realisation over the run, then its statistics
+    (Welch's method: about four copies of the elevation) or, with --out, the first realisation's signals and
+    inputs (:meth:`BatchSynthesis.inputs`)."""
+    from hooksim_core.model.dynamics import N_INPUTS
+    from hooksim_core.progress import RunCost
+    from hooksim_core.waves.seaway import TimeGrid
+    from hooksim_core.waves.synthesis import N_SIGNALS, fft_seconds, fft_work_bytes
+
+    grid = TimeGrid.for_duration(duration_s, dt_s)
+    n = n_realisations
+    elevation = 8 * n * grid.n_fft + fft_work_bytes(grid, n, 1)
+    stats = 8 * 4 * n * grid.n_samples
+    signals = 8 * (N_SIGNALS * grid.n_fft + (N_INPUTS + 2) * grid.n_samples)  # with inputs, elevation, times
+    series = signals + fft_work_bytes(grid, 1, N_SIGNALS)
+    seconds = fft_seconds(grid, n, 5) + (fft_seconds(grid, 1, N_SIGNALS) if out else 0.0)
+    return RunCost(elevation + max(stats, series if out else 0), seconds)
 
 
 def _plot(
@@ -101,20 +131,26 @@ def _plot(
 
 
 def cmd_seaway(args: argparse.Namespace) -> int:
-    from hooksim_core.case_study import load_vessel_data
     from hooksim_core.model.dynamics import INPUT_CHANNELS
     from hooksim_core.waves.seaway import TimeGrid
     from hooksim_core.waves.spectra import period_from_tp
     from hooksim_core.waves.synthesis import BatchSynthesis
 
-    if args.seeds < 1:
-        raise InputError(f"--seeds = {args.seeds}: the number of realisations must be >= 1")
-    if args.seed < 0:
-        raise InputError(f"--seed = {args.seed}: must be an integer >= 0")
     sea = _sea_state(args)
-    data = load_vessel_data(args.vessel)
+    check_run_size(
+        lambda seeds, duration_s: seaway_cost(seeds, duration_s, args.dt, bool(args.out)),
+        args.seeds,
+        args.duration,
+    )
+    if args.welch_segment < 10 * args.dt:
+        raise InputError(
+            f"--welch-segment {args.welch_segment:g}: at least 20 samples of dt/2, {10 * args.dt:g} [s]"
+        )
+    data = load_vessel(args)
     grid = TimeGrid.for_duration(args.duration, args.dt)
     response = data.linear_response()
+    if not args.json:
+        print(data.describe(lever=False))
     synthesis = BatchSynthesis(response, sea, data.vessel.length_pp_m, args.seed, grid, args.amplitudes)
     realisations = list(range(args.seeds))
     elevation = synthesis.elevation(realisations)
@@ -125,6 +161,7 @@ def cmd_seaway(args: argparse.Namespace) -> int:
         entry["realisation"] = r
     gamma = sea.gamma_used
     summary = {
+        "model": data.provenance(),
         "sea_state": {
             "hs_m": sea.hs_m,
             "tp_s": sea.tp_s,
@@ -210,11 +247,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--heading-deg",
-        type=_number,
+        type=angle_deg,
         required=True,
         metavar="D",
         help="encounter angle of the mean wave direction [deg]: 0 from astern, 90 from starboard, "
-        "180 head seas",
+        "180 head seas; -360 .. 360",
     )
     p.add_argument(
         "--spreading",
@@ -241,10 +278,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="jonswap",
         help="frequency spectrum (default jonswap; pierson-moskowitz = pm = ITTC, gamma 1)",
     )
-    p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed, integer >= 0 (default 0)")
+    p.add_argument(
+        "--seed", type=nonnegative_int, default=0, metavar="N", help="random seed, integer >= 0 (default 0)"
+    )
     p.add_argument(
         "--seeds",
-        type=int,
+        type=positive_int,
         default=5,
         metavar="N",
         help="number of realisations (indices 0 .. N-1 of the seed) (default 5)",
@@ -254,10 +293,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--dt",
-        type=positive_float,
+        type=time_step,
         default=DEFAULT_DT_S,
         metavar="S",
-        help=f"integrator time step [s]; series are sampled at dt/2 (default {DEFAULT_DT_S})",
+        help=f"integrator time step [s], 0.001 .. 1; series are sampled at dt/2 (default {DEFAULT_DT_S})",
     )
     p.add_argument(
         "--amplitudes",
@@ -287,4 +326,5 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--plot", metavar="FILE.png", help="plot the target spectrum against the realised ones [m^2 s/rad]"
     )
     p.add_argument("--json", action="store_true", help="print JSON (per realisation and pooled)")
+    add_model_args(p, lever=False)
     p.set_defaults(handler=cmd_seaway)

@@ -36,7 +36,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, cast
+from typing import Any, Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -57,6 +57,9 @@ _ANTISYMMETRIC_DOFS = (SWAY, ROLL, YAW)
 
 # Reference roll amplitude for the equivalent linear roll damping of d_Q [rad] (see frequency_response).
 ROLL_AMPLITUDE_DEFAULT_RAD = math.radians(5.0)
+# Interpolation in frequency of the database's A, B and X (a knob of the response, docs/hydro.md).
+Interpolation = Literal["cubic", "linear"]
+INTERPOLATIONS: tuple[Interpolation, ...] = ("cubic", "linear")
 # Largest gap between neighbouring headings around the circle that we interpolate across [rad].
 MAX_HEADING_GAP_RAD = math.radians(60.0)
 # Relative size of the couplings between symmetric and antisymmetric DOFs below which a hull counts as
@@ -392,12 +395,15 @@ def _check_omega(db: HydroDatabase, omega: npt.NDArray[np.float64]) -> None:
 
 
 def _frequency_spline(
-    db: HydroDatabase, values: npt.NDArray[Any]
+    db: HydroDatabase, values: npt.NDArray[Any], interpolation: Interpolation = "cubic"
 ) -> Callable[[npt.ArrayLike], npt.NDArray[Any]]:
-    """Interpolant in frequency along axis 0: a not-a-knot cubic spline (linear below 4 frequencies)."""
+    """Interpolant in frequency along axis 0: a not-a-knot cubic spline (linear below 4 frequencies), or
+    linear with ``interpolation="linear"``."""
     from scipy.interpolate import CubicSpline, interp1d
 
-    if db.n_omega >= 4:
+    if interpolation not in INTERPOLATIONS:
+        raise InputError(f"interpolation {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}")
+    if db.n_omega >= 4 and interpolation == "cubic":
         return CubicSpline(db.omega_rad_s, values, axis=0)
     if db.n_omega >= 2:
         return interp1d(db.omega_rad_s, values, axis=0)
@@ -405,22 +411,29 @@ def _frequency_spline(
 
 
 def interpolate_radiation(
-    db: HydroDatabase, omega_rad_s: npt.NDArray[np.float64]
+    db: HydroDatabase, omega_rad_s: npt.NDArray[np.float64], interpolation: Interpolation = "cubic"
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """A(w) and B(w) at the given frequencies (cubic spline in w; no extrapolation), each (n, 6, 6)."""
+    """A(w) and B(w) at the given frequencies (cubic spline in w, or linear; no extrapolation), each
+    (n, 6, 6)."""
     omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     _check_omega(db, omega)
     omega = np.clip(omega, db.omega_rad_s[0], db.omega_rad_s[-1])
-    return _frequency_spline(db, db.added_mass)(omega), _frequency_spline(db, db.radiation_damping)(omega)
+    return (
+        _frequency_spline(db, db.added_mass, interpolation)(omega),
+        _frequency_spline(db, db.radiation_damping, interpolation)(omega),
+    )
 
 
 def interpolate_excitation(
-    db: HydroDatabase, omega_rad_s: npt.NDArray[np.float64], heading_rad: npt.NDArray[np.float64]
+    db: HydroDatabase,
+    omega_rad_s: npt.NDArray[np.float64],
+    heading_rad: npt.NDArray[np.float64],
+    interpolation: Interpolation = "cubic",
 ) -> npt.NDArray[np.complex128]:
     """X(w, mu) at the given frequencies and headings, shape (n_w, n_mu, 6) [N/m, N m/m].
 
-    Cubic spline in frequency (no extrapolation) and a periodic cubic spline in heading over the full
-    circle (:func:`full_circle`), so 359 deg and 1 deg interpolate across 0 deg without a seam.
+    Cubic spline in frequency, or linear (no extrapolation), and a periodic cubic spline in heading over
+    the full circle (:func:`full_circle`), so 359 deg and 1 deg interpolate across 0 deg without a seam.
     """
     from scipy.interpolate import CubicSpline
 
@@ -429,7 +442,7 @@ def interpolate_excitation(
     omega = np.clip(omega, db.omega_rad_s[0], db.omega_rad_s[-1])
     mu = normalise_heading(np.atleast_1d(np.asarray(heading_rad, dtype=float)))
     heading, excitation = full_circle(db)
-    x_w = _frequency_spline(db, excitation)(omega)  # (n_w, n_h, 6)
+    x_w = _frequency_spline(db, excitation, interpolation)(omega)  # (n_w, n_h, 6)
     if heading.size == 1:
         if not np.allclose(mu, heading[0], atol=1e-9):
             raise InputError(f"{db.source}: only one heading ({math.degrees(heading[0]):.1f} deg) is given")
@@ -505,6 +518,7 @@ def frequency_response(
     heading_rad: npt.NDArray[np.float64] | None = None,
     *,
     roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
+    interpolation: Interpolation = "cubic",
 ) -> FrequencyResponse:
     """Motion RAOs at the CG from the 6-DOF equations and the exciting roll moment n_e,sy.
 
@@ -522,13 +536,14 @@ def frequency_response(
 
     for a symmetric hull the sway and yaw terms (A_41, A_43, A_45 vanish).  Mass and hydrostatic couplings
     are not part of n_e,sy (zero at the CG of a symmetric ship, and the time-domain model has its own
-    inertia terms).  Defaults: the database's frequencies refined four times, its headings around the circle.
+    inertia terms).  Defaults: the database's frequencies refined four times, its headings around the circle;
+    ``interpolation`` in frequency of A, B and X: "cubic" (spline) or "linear".
     """
     db = shift_reference_point(db)
     omega = refined_omega(db) if omega_rad_s is None else np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     heading = full_circle(db)[0] if heading_rad is None else normalise_heading(np.atleast_1d(heading_rad))
-    a, b = interpolate_radiation(db, omega)
-    x = interpolate_excitation(db, omega, heading)
+    a, b = interpolate_radiation(db, omega, interpolation)
+    x = interpolate_excitation(db, omega, heading, interpolation)
     b_total = b.copy()
     b_total[:, ROLL, ROLL] += equivalent_roll_damping(vessel, omega, roll_amplitude_rad)
     w = omega[:, None, None]
@@ -567,14 +582,23 @@ def linear_response(
     heading_rad: npt.NDArray[np.float64] | None = None,
     *,
     roll_amplitude_rad: float = ROLL_AMPLITUDE_DEFAULT_RAD,
+    interpolation: Interpolation = "cubic",
 ) -> LinearResponse:
     """The seaway's :class:`~hooksim_core.waves.linear_response.LinearResponse` from this database.
 
     Channels (surge, sway, heave, pitch, yaw, n_e,sy) at the CG, see :func:`frequency_response` and
     :func:`linear_transfer`; defaults: the database's frequencies refined four times (the roll resonance
-    in sway and yaw is sharp), the headings around the full circle.
+    in sway and yaw is sharp), the headings around the full circle; ``roll_amplitude_rad`` and
+    ``interpolation`` as there.
     """
-    response = frequency_response(db, vessel, omega_rad_s, heading_rad, roll_amplitude_rad=roll_amplitude_rad)
+    response = frequency_response(
+        db,
+        vessel,
+        omega_rad_s,
+        heading_rad,
+        roll_amplitude_rad=roll_amplitude_rad,
+        interpolation=interpolation,
+    )
     tool = " ".join(str(db.provenance[k]) for k in ("tool", "tool_version") if k in db.provenance)
     return LinearResponse(
         omega_rad_s=response.omega_rad_s,

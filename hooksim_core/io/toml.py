@@ -39,7 +39,16 @@ _DOC = "see docs/file-formats.md"
 
 # Allowed keys per table ("" = top level).  A key that is a table itself is listed in _TABLES.
 _VESSEL_KEYS: dict[str, tuple[str, ...]] = {
-    "": ("format", "name", "mass", "hydrostatics", "righting_lever", "roll_damping", "hull"),
+    "": (
+        "format",
+        "name",
+        "mass",
+        "hydrostatics",
+        "righting_lever",
+        "roll_damping",
+        "hull",
+        "hydrodynamics",
+    ),
     "mass": (
         "displacement_t",
         "kg_m",
@@ -53,6 +62,7 @@ _VESSEL_KEYS: dict[str, tuple[str, ...]] = {
     "righting_lever": ("heel_deg", "gz_m"),
     "roll_damping": ("linear_fraction_of_critical", "linear_nms", "quadratic_nms2"),
     "hull": ("offsets_file",),  # optional: the hull geometry (hooksim_core.hydro.hull, docs/hull-format.md)
+    "hydrodynamics": ("database_file",),  # optional: the BEM database (hooksim-hydro/1, docs/hydro.md)
 }
 _LIFT_KEYS: dict[str, tuple[str, ...]] = {
     "": (
@@ -395,7 +405,8 @@ def _vessel_from_dict(data: dict[str, Any], source: str, folder: Path) -> Vessel
         length_pp_m=length_pp_m,
         breadth_m=breadth_m,
         draught_m=draught_m,
-        hull_file=_hull_file(top, folder),
+        hull_file=_referenced_file(top, "hull", "offsets_file", folder),
+        hydro_database_file=_referenced_file(top, "hydrodynamics", "database_file", folder),
     )
 
 
@@ -447,33 +458,35 @@ def load_vessel(path: str | os.PathLike[str], shown_as: str | None = None) -> Ve
     -------
     Vessel
         In SI units: masses [kg], inertias [kg m^2], lengths [m], heel angles [rad], damping [N m s] and
-        [N m s^2]; ``hull_file`` the ``[hull] offsets_file``, resolved against the vessel file's folder.
+        [N m s^2]; ``hull_file`` the ``[hull] offsets_file`` and ``hydro_database_file`` the
+        ``[hydrodynamics] database_file``, both resolved against the vessel file's folder.
 
     Raises
     ------
     InputError
         File not found or unreadable, TOML syntax error, unknown format version, unknown, missing or
         mistyped key, non-finite or out-of-range value.  The message names the file, the key, the value and
-        the allowed range.  A hull file that does not exist is not an error here (a simulation on the
-        calm-water GZ curve does not need it): :func:`vessel_hull` reports it.
+        the allowed range.  A hull or database file that does not exist is not an error here (a run that
+        does not need it should not fail): :func:`vessel_hull` and the database reader report it.
     """
     data, source = _read_file(path, shown_as)
     return _vessel_from_dict(data, source, Path(path).parent)
 
 
-def _hull_file(top: _Table, folder: Path) -> Path | None:
-    """The ``[hull] offsets_file`` of a vessel file, relative to the vessel file's ``folder`` (None if no
-    ``[hull]``)."""
-    if not top.has("hull"):
+def _referenced_file(top: _Table, table: str, key: str, folder: Path) -> Path | None:
+    """The file a vessel file names in ``[table] key`` (``[hull] offsets_file``, ``[hydrodynamics]
+    database_file``), relative to the vessel file's ``folder``; None without the table."""
+    if not top.has(table):
         return None
-    name = top.table("hull").string("offsets_file")
+    name = top.table(table).string(key)
     if not name.strip():
-        raise top.error(f"hull.offsets_file = {_fmt(name)} is empty: expected the offsets file's path")
+        raise top.error(f"{table}.{key} = {_fmt(name)} is empty: expected the file's path")
     return folder / name
 
 
-def vessel_hull(vessel: Vessel) -> Hull | None:
-    """The hull a vessel file names (``vessel.hull_file``), read; None when it names none.
+def vessel_hull(vessel: Vessel, shown_as: str | None = None) -> Hull | None:
+    """The hull a vessel file names (``vessel.hull_file``), read; None when it names none.  ``shown_as``:
+    the offsets file's name in messages and ``Hull.source`` (default: the path).
 
     Raises
     ------
@@ -487,7 +500,52 @@ def vessel_hull(vessel: Vessel) -> Hull | None:
             f"{vessel.hull_file}: file not found: the hull.offsets_file of vessel {vessel.name!r} "
             "(the path is relative to the vessel file's folder; see docs/hull-format.md)"
         )
-    return load_hull(vessel.hull_file)
+    return load_hull(vessel.hull_file, shown_as)
+
+
+def write_vessel_database_file(
+    vessel_path: str | os.PathLike[str], database_path: str | os.PathLike[str]
+) -> str:
+    """Make the vessel file at ``vessel_path`` name ``database_path`` in ``[hydrodynamics] database_file``
+    (relative to the vessel file's folder), keeping the rest of the file as it is: the key's line is
+    replaced when the table has one, else the table is appended; the new text is checked before it is
+    written.  Returns the path as written.
+
+    Raises
+    ------
+    InputError
+        The file is not a valid vessel file before or after the change.
+    """
+    path = Path(vessel_path)
+    load_vessel(path)  # a file we cannot read is not one to edit
+    written = Path(os.path.relpath(Path(database_path).resolve(), path.resolve().parent)).as_posix()
+    line = f"database_file = {_fmt(written)}\n"
+    lines = path.read_text("utf-8").splitlines(keepends=True)
+    header = [i for i, text in enumerate(lines) if text.split("#", 1)[0].strip() == "[hydrodynamics]"]
+    if header:
+        end = next(
+            (i for i in range(header[0] + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines)
+        )
+        keys = [i for i in range(header[0] + 1, end) if lines[i].split("=", 1)[0].strip() == "database_file"]
+        if keys:
+            lines[keys[0]] = line
+        else:
+            lines.insert(header[0] + 1, line)
+    else:
+        if lines and not lines[-1].endswith("\n"):
+            lines[-1] += "\n"
+        lines += [
+            "\n",
+            "[hydrodynamics]\n",
+            "# The hydrodynamic database (hooksim-hydro/1, docs/hydro.md).\n",
+            line,
+        ]
+    text = "".join(lines)
+    vessel = _vessel_from_dict(_parse_toml(text.encode, str(path)), str(path), path.parent)
+    if vessel.hydro_database_file != path.parent / written:  # checked before the file is touched
+        raise InputError(f"{path}: could not set hydrodynamics.database_file to {written!r}")
+    path.write_text(text, "utf-8")
+    return written
 
 
 # --------------------------------------------------------------------------------------------------------

@@ -52,6 +52,9 @@ class Vessel:
     hull_file : pathlib.Path or None
         The hull offsets file (``hooksim-offsets/1``) the vessel file names in ``[hull] offsets_file``,
         resolved against the vessel file's folder and not yet read (None: the vessel file names no hull).
+    hydro_database_file : pathlib.Path or None
+        The hydrodynamic database (``hooksim-hydro/1``) the vessel file names in ``[hydrodynamics]
+        database_file``, resolved likewise and not yet read (None: the vessel file names none).
     """
 
     name: str
@@ -69,6 +72,7 @@ class Vessel:
     breadth_m: float
     draught_m: float
     hull_file: Path | None = None
+    hydro_database_file: Path | None = None
 
     @property
     def roll_stiffness_nm_per_rad(self) -> float:

@@ -191,6 +191,20 @@ def build_model(
     return CoupledModel(params=params, lever_table_m=table, vessel=vessel, lift=lift)
 
 
+def with_lift(model: CoupledModel, lift: Lift) -> CoupledModel:
+    """The same vessel and righting lever (table, grids, swing limit) with another lift."""
+    p = model.params
+    return build_model(
+        model.vessel,
+        lift,
+        lever_table_m=model.lever_table_m,
+        heel_step_rad=float(p[P_HEEL_STEP]),
+        wave_height_step_m=float(p[P_HEIGHT_STEP]),
+        wave_crest_step_m=float(p[P_CREST_STEP]),
+        swing_limit_rad=float(p[P_SWING_LIMIT]),
+    )
+
+
 def without_damping(model: CoupledModel) -> CoupledModel:
     """The same model with no roll damping (d_L = d_Q = 0) and no tugger damping."""
     params = model.params.copy()
@@ -207,6 +221,8 @@ def without_damping(model: CoupledModel) -> CoupledModel:
 # any batch and with any number of threads.  'reassoc'/'contract' fastmath but no 'nnan'/'ninf' (the
 # divergence checks need NaN and inf); error_model='numpy' removes the ZeroDivisionError branches.
 BLOCK = 16
+# Rough wall time of an RK4 step of one lane (lanes run in blocks of BLOCK) on two cores, for estimates [s].
+LANE_STEP_S = 0.5e-6
 _FAST = {"contract", "reassoc", "arcp", "nsz"}
 
 

@@ -11,9 +11,9 @@ Capability tables: ``table_file`` (default: the case study's table shipped in ``
 with ``hooksim capability``, see ``hooksim_core/data/README.md``) is used for the lift configuration written
 in it (any lift, if it names none).
 When ``lift/config`` names a configuration without a table, or ``table_file`` is empty, a table is computed
-in the background by ``table_function`` ("module:function", called as ``function(vessel, lift)`` with those
-of ``progress=callback(fraction)``, ``response=`` and ``hull=`` (the vessel's linear response and hull) it
-takes, returning a CapabilityTable), in a child process
+in the background by ``table_function`` ("module:function", called as ``function(model, response)``, the
+coupled model of the lift and the vessel's linear response as the vessel parameters choose them, with
+``progress=callback(fraction)`` if it takes it, returning a CapabilityTable), in a child process
 (``hooksim_ros.nodes.table_worker``: compiled kernels would hold the GIL); meanwhile, and when that function
 does not exist, the advice is UNKNOWN and its reason says why.
 """
@@ -77,6 +77,7 @@ from hooksim_ros.common import (
     now_s,
     rejected,
     run_node,
+    vessel_parameters,
 )
 from hooksim_ros.conversions import advice_msg, earth_sea_state, lift_config, pose_yaw
 
@@ -125,12 +126,10 @@ def parameter_table() -> tuple[ParameterSpec, ...]:
         spec(
             "table_function",
             DEFAULT_TABLE_FUNCTION,
-            "'module:function' that computes a table for a lift without one: "
-            "f(vessel, lift[, progress, response, hull])",
+            "'module:function' that computes a table for a lift without one: f(model, response[, progress])",
             read_only=True,
         ),
-        spec("vessel_file", "", "vessel for computed tables ('' = case study)", read_only=True),
-        spec("lift_file", "", "base lift for computed tables ('' = case study)", read_only=True),
+        *vessel_parameters(),  # for computed tables
         spec("stale_after_s", 300.0, "estimates older than this are not used [s]", 1.0, 86400.0),
         spec("hysteresis_m", 0.1, "margin below alpha x limit to go back to GO [m]", 0.0, 5.0),
         spec("alpha_factor", 1.0, "DNV-ST-N001 alpha factor on the limiting Hs [-]", 0.01, 1.0),
@@ -157,7 +156,7 @@ class CapabilityAdvisor(Node):
         p = declare_all(self, parameter_table())
         table_file = p["table_file"]
         self.table_function = p["table_function"]
-        self.vessel_file, self.lift_file = p["vessel_file"], p["lift_file"]
+        self.vessel_choices = {spec.name: p[spec.name] for spec in vessel_parameters()}
         window, period = p["heading_window_s"], p["publish_period_s"]
         self.frame_id = p["frame_id"]
         self.settings = self._settings({})
@@ -257,7 +256,7 @@ class CapabilityAdvisor(Node):
         return None
 
     def _base_config(self) -> LiftConfig:
-        return LiftConfig.of(case_study.load_lift(self.lift_file or None))
+        return LiftConfig.of(case_study.load_lift(self.vessel_choices["lift_file"] or None))
 
     def _start_job(self, config: LiftConfig) -> None:
         job = TableJob(config, f"computed by {self.table_function}", started_s=time.monotonic())
@@ -286,8 +285,7 @@ class CapabilityAdvisor(Node):
             "-m",
             "hooksim_ros.nodes.table_worker",
             self.table_function,
-            self.vessel_file,
-            self.lift_file,
+            json.dumps(self.vessel_choices),
             json.dumps(config.to_dict()),
             out,
         ]

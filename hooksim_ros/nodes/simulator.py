@@ -29,7 +29,6 @@ import math
 import sys
 import threading
 import time
-from collections.abc import Mapping
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -46,7 +45,7 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu
 
-from hooksim_core.case_study import VesselData, load_descriptions
+from hooksim_core.case_study import load_from_parameters
 from hooksim_core.errors import HooksimError, InputError
 from hooksim_core.io.toml import check_lift_fits_vessel
 from hooksim_core.model.description import Lift, LiftConfig
@@ -78,6 +77,7 @@ from hooksim_ros.common import (
     rejected,
     run_node,
     s_to_stamp,
+    vessel_parameters,
 )
 from hooksim_ros.conversions import (
     fill_imu,
@@ -96,10 +96,7 @@ WAIT_POLL_S = 0.1  # while holding simulated time for /clock subscribers: how of
 DIVERGENCE_LOG_PERIOD_S = 1.0  # divergences are logged at most this often [s, wall]
 
 # Declared first: the lift's parameters default to the lift file's values.
-FILE_PARAMETERS = (
-    ParameterSpec("vessel_file", "", "vessel (hooksim-vessel/1 TOML); '' = case study", read_only=True),
-    ParameterSpec("lift_file", "", "lift (hooksim-lift/1 TOML); '' = case study", read_only=True),
-)
+FILE_PARAMETERS = vessel_parameters()
 
 
 def parameter_table(lift: Lift) -> tuple[ParameterSpec, ...]:
@@ -125,13 +122,6 @@ def parameter_table(lift: Lift) -> tuple[ParameterSpec, ...]:
             LONG_CRESTED_SPREADING_EXPONENT,
         ),
         spec("jonswap_gamma", ONBOARD_GAMMA, "JONSWAP peak enhancement [-]", 1.0, 10.0),
-        spec(
-            "lever",
-            "waves",
-            "righting lever: 'waves' (equivalent wave, from the vessel's hull, as the analyses) or 'calm'",
-            read_only=True,
-            constraints="'waves' or 'calm'",
-        ),
         spec(
             "sea_state_scenario",
             "",
@@ -188,9 +178,7 @@ class Simulator(Node):
 
     def __init__(self) -> None:
         super().__init__("simulator")
-        files = declare_all(self, FILE_PARAMETERS)
-        vessel_file, lift_file = files["vessel_file"], files["lift_file"]
-        data, self.base_lift = load_descriptions(vessel_file or None, lift_file or None)
+        data, self.base_lift = load_from_parameters(declare_all(self, FILE_PARAMETERS))
         self.vessel = data.vessel
         p = declare_all(self, parameter_table(self.base_lift))
         self.scenario_update_s = p["scenario_update_s"]
@@ -212,7 +200,7 @@ class Simulator(Node):
             n_components=p["n_components"],
             swing_limit_rad=math.radians(p["swing_limit_deg"]),
             lookahead=self.pacer.lookahead,
-            model_kwargs=self._lever_kwargs(p["lever"], data),
+            model_kwargs=data.lever_kwargs(),
         )
         self.next_scenario_s = math.inf
         if self.scenario is not None:
@@ -261,6 +249,7 @@ class Simulator(Node):
         self.loop = threading.Thread(target=self._run, name="simulation", daemon=True)
         self.loop.start()
         pacer = self.pacer
+        self.get_logger().info(data.describe())
         self.get_logger().info(
             f"{self.vessel.name}: {pacer.output_rate_hz:g} Hz outputs at time_scale {pacer.time_scale:g}"
             + (f", following scenario {self.scenario.name!r}" if self.scenario else "")
@@ -268,23 +257,6 @@ class Simulator(Node):
         )
 
     # ------------------------------------------------------------------------------------ parameters
-
-    def _lever_kwargs(self, lever: str, data: VesselData) -> Mapping[str, Any]:
-        """build_model arguments for the righting lever (the choice of ``hooksim simulate --lever``)."""
-        if lever not in ("waves", "calm"):
-            raise InputError(f"parameter lever must be 'waves' or 'calm', got {lever!r}")
-        if lever == "calm":
-            return {}
-        from hooksim_core.hydro.lever_cache import cached_lever_table
-
-        hull = data.hull()
-        if hull is None:
-            self.get_logger().warn(
-                f"{self.vessel.name}: the vessel file has no [hull] table: the righting lever is the "
-                "calm-water GZ curve"
-            )
-            return {}
-        return cached_lever_table(hull, self.vessel).model_kwargs()
 
     def _value(self, name: str, changes: dict[str, Any]) -> Any:
         return changes[name] if name in changes else self.get_parameter(name).value
