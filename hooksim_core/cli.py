@@ -120,12 +120,19 @@ def list_of(
 
     def parse(text: str) -> list[float]:
         shape = "give numbers separated by commas (7,9.5,12) or start:stop:step with step > 0"
+
+        def number(part: str) -> float:
+            try:
+                float(part)
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"{text!r}: {shape}") from None
+            return element(part)
+
         parts = text.split(":") if ":" in text else [x for x in text.split(",") if x.strip()]
         if ":" in text:
             if len(parts) != 3:
                 raise argparse.ArgumentTypeError(f"{text!r}: {shape}")
-            start, stop = element(parts[0]), element(parts[1])
-            step = finite_float(parts[2])
+            start, stop, step = number(parts[0]), number(parts[1]), finite_float(parts[2])
             if not step > 0 or stop < start:
                 raise argparse.ArgumentTypeError(f"{text!r}: {shape}")
             n = math.floor((stop - start) / step + 1e-9) + 1
@@ -135,7 +142,7 @@ def list_of(
         else:
             if len(parts) > MAX_LIST_VALUES:
                 raise argparse.ArgumentTypeError(f"{len(parts)} values, at most {MAX_LIST_VALUES}")
-            values = [element(x) for x in parts]
+            values = [number(x) for x in parts]
         if wrap_360:
             values = [v for v in values if v < 360.0 - 1e-9]
         if not values:
@@ -299,12 +306,11 @@ def add_description_args(parser: argparse.ArgumentParser) -> None:
 def add_model_args(parser: argparse.ArgumentParser, lever: bool = True) -> None:
     """--hydro, --response and the response's knobs, and (with ``lever``) --lever: the choices of
     :class:`~hooksim_core.vessel_data.VesselData`, shared by every command that simulates."""
-    from hooksim_core.hydro.database import INTERPOLATIONS, ROLL_AMPLITUDE_DEFAULT_RAD
+    from hooksim_core.hydro.database import INTERPOLATIONS
     from hooksim_core.vessel_data import (
         DEFAULT_FREQUENCY_REFINEMENT,
         LEVERS,
         MAX_FREQUENCY_REFINEMENT,
-        MAX_ROLL_LINEARISATION_RAD,
         RESPONSE_KINDS,
     )
 
@@ -322,14 +328,7 @@ def add_model_args(parser: argparse.ArgumentParser, lever: bool = True) -> None:
         help="the ship's linear response: from the hydrodynamic database, or the rough closed-form box-hull "
         "estimate (warned on every run) for a vessel without one (default database)",
     )
-    default_deg = math.degrees(ROLL_AMPLITUDE_DEFAULT_RAD)
-    group.add_argument(
-        "--roll-linearisation-deg",
-        type=bounded_float(0.0, math.degrees(MAX_ROLL_LINEARISATION_RAD), "deg", low_open=True),
-        default=default_deg,
-        help="roll amplitude at which the quadratic roll damping is linearised for the database's RAOs [deg] "
-        f"(default {default_deg:g})",
-    )
+    add_roll_linearisation_arg(group)
     group.add_argument(
         "--response-refinement",
         type=bounded_int(1, MAX_FREQUENCY_REFINEMENT),
@@ -352,6 +351,21 @@ def add_model_args(parser: argparse.ArgumentParser, lever: bool = True) -> None:
             help="righting lever: in the equivalent wave (from the hull the vessel file names) or the "
             "calm-water GZ curve (default waves)",
         )
+
+
+def add_roll_linearisation_arg(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """--roll-linearisation-deg: the amplitude at which d_Q is linearised for the database's RAOs."""
+    from hooksim_core.hydro.database import ROLL_AMPLITUDE_DEFAULT_RAD
+    from hooksim_core.vessel_data import MAX_ROLL_LINEARISATION_RAD
+
+    default_deg = math.degrees(ROLL_AMPLITUDE_DEFAULT_RAD)
+    parser.add_argument(
+        "--roll-linearisation-deg",
+        type=bounded_float(0.0, math.degrees(MAX_ROLL_LINEARISATION_RAD), "deg", low_open=True),
+        default=default_deg,
+        help="roll amplitude at which the quadratic roll damping d_Q is linearised for the database's RAOs "
+        f"[deg] (default {default_deg:g})",
+    )
 
 
 def bounded_float(low: float, high: float, unit: str, low_open: bool = False) -> Callable[[str], float]:

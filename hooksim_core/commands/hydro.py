@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from hooksim_core.cli import finite_float, positive_float, print_json
+from hooksim_core.cli import add_roll_linearisation_arg, finite_float, positive_float, print_json
 from hooksim_core.errors import InputError
 
 if TYPE_CHECKING:
@@ -200,7 +200,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     from hooksim_core.hydro.database import summary
 
     db = _load_db(args)
-    info = summary(db, _vessel(args), roll_amplitude_rad=math.radians(args.roll_amplitude_deg))
+    info = summary(db, _vessel(args), roll_amplitude_rad=math.radians(args.roll_linearisation_deg))
     if args.json:
         print_json(info)
         return 0
@@ -219,7 +219,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     print(f"  roll natural frequency sqrt(C44 / (I44 + A44)): {'-' if w_n is None else f'{w_n:.4f}'} rad/s")
     print(
         f"  roll RAO peak in beam seas: {info['roll_peak_beam_deg_per_m']:.2f} deg/m at "
-        f"{info['roll_peak_beam_rad_s']:.3f} rad/s (d_Q linearised at {args.roll_amplitude_deg:g} deg)"
+        f"{info['roll_peak_beam_rad_s']:.3f} rad/s (d_Q linearised at {args.roll_linearisation_deg:g} deg)"
     )
     prov = info["provenance"]
     if prov:
@@ -250,7 +250,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     vessel = _vessel(args)
     heading = parse_headings_deg(args.headings_deg)
     response = frequency_response(
-        db, vessel, None, heading, roll_amplitude_rad=math.radians(args.roll_amplitude_deg)
+        db, vessel, None, heading, roll_amplitude_rad=math.radians(args.roll_linearisation_deg)
     )
     w = response.omega_rad_s
     fig, axes = plt.subplots(3, 3, figsize=(13, 10), sharex=True)
@@ -352,14 +352,6 @@ def register(sub: argparse._SubParsersAction) -> None:
             "(relative to the vessel file; the rest of the file is kept)",
         )
 
-    def roll_amplitude_arg(p: argparse.ArgumentParser) -> None:
-        p.add_argument(
-            "--roll-amplitude-deg",
-            type=positive_float,
-            default=5.0,
-            help="roll amplitude at which the quadratic roll damping d_Q is linearised [deg] (default 5)",
-        )
-
     def radii_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--radii-m",
@@ -435,7 +427,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     db_arg(info)
     vessel_arg(info)
-    roll_amplitude_arg(info)
+    add_roll_linearisation_arg(info)
     info.add_argument("--json", action="store_true", help="print JSON (SI units; deep water as null)")
     info.set_defaults(handler=cmd_info)
 
@@ -447,7 +439,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     db_arg(plot)
     vessel_arg(plot)
-    roll_amplitude_arg(plot)
+    add_roll_linearisation_arg(plot)
     plot.add_argument("--out", required=True, metavar="FILE.png", help="image to write")
     plot.add_argument(
         "--headings-deg",
