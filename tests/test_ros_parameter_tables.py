@@ -68,10 +68,18 @@ def check(section: str, table: Any) -> None:
             assert number(default) == spec.default, spec.name
 
 
+def test_vessel_parameters_are_documented() -> None:
+    from hooksim_ros.common import vessel_parameters
+
+    check("vessel and model (simulator and capability advisor)", vessel_parameters())
+
+
 def test_simulator_parameters_are_documented() -> None:
+    from hooksim_ros.common import vessel_parameters
     from hooksim_ros.nodes.simulator import FILE_PARAMETERS, parameter_table
 
-    check("simulator", (*FILE_PARAMETERS, *parameter_table(case_study.lift())))
+    assert FILE_PARAMETERS == vessel_parameters()
+    check("simulator", parameter_table(case_study.lift()))
 
 
 def test_sea_state_source_parameters_are_documented() -> None:
@@ -81,6 +89,10 @@ def test_sea_state_source_parameters_are_documented() -> None:
 
 
 def test_advisor_parameters_are_documented() -> None:
+    from hooksim_ros.common import vessel_parameters
     from hooksim_ros.nodes.advisor import parameter_table
 
-    check("capability advisor", parameter_table())
+    shared = vessel_parameters()
+    own = [spec for spec in parameter_table() if spec not in shared]
+    assert len(own) == len(parameter_table()) - len(shared)
+    check("capability advisor", own)
