@@ -247,11 +247,11 @@ class VesselData:
         if not lever:
             return f"response: {response}"
         if self.lever == "calm":
-            lever = "calm-water GZ curve"
+            righting = "calm-water GZ curve"
         else:
             hull = "" if self.vessel.hull_file is None else f" of {shown_path(self.vessel.hull_file)}"
-            lever = f"in the equivalent wave (hull{hull})"
-        return f"response: {response}; righting lever: {lever}"
+            righting = f"in the equivalent wave (hull{hull})"
+        return f"response: {response}; righting lever: {righting}"
 
 
 def with_database(vessel: Vessel, path: str | os.PathLike[str] | None) -> Vessel:
