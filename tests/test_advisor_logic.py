@@ -204,6 +204,7 @@ def test_the_shipped_case_study_table_is_computed_and_beam_seas_govern() -> None
     table = case_study.capability_table()
     assert table.provenance["command"] == "hooksim capability" and "placeholder" not in table.provenance
     assert table.provenance["seeds"] == 5 and table.provenance["duration_s"] == 10_000.0
+    assert table.provenance["lever"] == "waves"  # the default, as the simulator and the onboard tables use it
     assert table.lift_config is not None and table.lift_config.rope_length_m == 31.0
     mu = np.degrees(table.encounter_angle_rad)
     beam, head = list(mu).index(90.0), list(mu).index(180.0)
