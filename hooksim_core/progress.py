@@ -4,7 +4,24 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import dataclass
 from typing import TextIO
+
+
+@dataclass(frozen=True)
+class RunCost:
+    """What a run will need, estimated before it starts (the commands refuse a run that cannot fit).
+
+    Attributes
+    ----------
+    memory_bytes : int
+        Peak memory of the run's big arrays, those that grow with its duration or its realisations [bytes].
+    seconds : float
+        Rough wall time on two cores [s].
+    """
+
+    memory_bytes: int
+    seconds: float
 
 
 class ProgressBar:

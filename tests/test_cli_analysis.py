@@ -85,13 +85,13 @@ def test_daf_json():
         (("capability", "--criterion", "relative:-1"), "must be a finite number > 0"),
         (("capability", "--headings-deg", "360:360:10"), "empty"),
         (("capability", "--tp", "x"), "give numbers"),
-        (("simulate", "--hs", "-1", "--tp", "9", "--heading-deg", "90"), "must be > 0"),
+        (("simulate", "--hs", "-1", "--tp", "9", "--heading-deg", "90"), "--hs: must be in (0, 30] [m]"),
         (("simulate", "--hs", "20", "--tp", "5", "--heading-deg", "90"), "breaking"),
         (
             ("simulate", "--hs", "1", "--tp", "9", "--heading-deg", "90", "--seeds", "2", "--out", "x.csv"),
             "holds one realisation",
         ),  # fmt: skip
-        (("rao", "--tugger-damping", "5"), "out of range"),
+        (("rao", "--tugger-damping", "5"), "--tugger-damping: must be in [0, 2] [-]"),
     ],
 )
 def test_bad_input_is_a_message(args, message):

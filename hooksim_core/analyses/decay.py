@@ -9,8 +9,18 @@ import numpy as np
 import numpy.typing as npt
 
 from hooksim_core.errors import InputError
-from hooksim_core.model.dynamics import N_INPUTS, O_PHI, BatchState, CoupledModel, integrate
+from hooksim_core.model.dynamics import (
+    BLOCK,
+    LANE_STEP_S,
+    N_INPUTS,
+    N_OUTPUTS,
+    O_PHI,
+    BatchState,
+    CoupledModel,
+    integrate,
+)
 from hooksim_core.model.linear import static_equilibrium
+from hooksim_core.progress import RunCost
 
 
 @dataclass(frozen=True)
@@ -54,6 +64,17 @@ def oscillation_period_and_decrement(
     return period, decrement
 
 
+def free_decay_cost(duration_s: float, dt_s: float = 0.05) -> RunCost:
+    """What :func:`free_decay` needs: its (zero) inputs (2 n + 1, N_INPUTS) and outputs (n, N_OUTPUTS) of
+    n = duration / dt steps, float64, and a rough time (one lane costs a block of BLOCK)."""
+    n = _n_steps(duration_s, dt_s)
+    return RunCost(8 * ((2 * n + 1) * N_INPUTS + n * N_OUTPUTS), LANE_STEP_S * BLOCK * n)
+
+
+def _n_steps(duration_s: float, dt_s: float) -> int:
+    return int(round(duration_s / dt_s))
+
+
 def free_decay(
     model: CoupledModel,
     phi0_rad: float,
@@ -74,7 +95,7 @@ def free_decay(
         raise InputError("initial heel and swing must be finite")
     if not duration_s > 0 or not dt_s > 0:
         raise InputError(f"duration and time step must be > 0 s, got {duration_s} s and {dt_s} s")
-    n_steps = int(round(duration_s / dt_s))
+    n_steps = _n_steps(duration_s, dt_s)
     if n_steps < 4:
         raise InputError(f"duration {duration_s} s is shorter than 4 time steps of {dt_s} s")
     y_st = static_equilibrium(model)

@@ -6,7 +6,15 @@ import argparse
 import csv
 import math
 
-from hooksim_core.cli import add_description_args, finite_float, load_descriptions, positive_float, print_json
+from hooksim_core.cli import (
+    add_description_args,
+    bounded_float,
+    check_run_size,
+    load_descriptions,
+    positive_float,
+    print_json,
+    time_step,
+)
 
 
 def cmd_eigen(args: argparse.Namespace) -> int:
@@ -29,10 +37,11 @@ def cmd_eigen(args: argparse.Namespace) -> int:
 
 
 def cmd_decay(args: argparse.Namespace) -> int:
-    from hooksim_core.analyses.decay import free_decay
+    from hooksim_core.analyses.decay import free_decay, free_decay_cost
     from hooksim_core.model.dynamics import O_ALPHA, OUTPUT_CHANNELS, build_model
 
     data, lift = load_descriptions(args)
+    check_run_size(lambda _, duration_s: free_decay_cost(duration_s, args.dt), None, args.duration)
     vessel = data.vessel
     if args.no_load:
         lift = lift.without_load()
@@ -88,10 +97,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "plus ALPHA0) in calm water and report the roll period [s] and the logarithmic decrement [-].",
     )
     add_description_args(decay)
-    decay.add_argument("--phi0-deg", type=finite_float, default=5.0, help="initial heel offset [deg]")
-    decay.add_argument("--alpha0-deg", type=finite_float, default=0.0, help="initial transverse swing [deg]")
+    offset = bounded_float(-90.0, 90.0, "deg")
+    decay.add_argument("--phi0-deg", type=offset, default=5.0, help="initial heel offset [deg], -90 .. 90")
+    decay.add_argument(
+        "--alpha0-deg", type=offset, default=0.0, help="initial transverse swing [deg], -90 .. 90"
+    )
     decay.add_argument("--duration", type=positive_float, default=300.0, help="simulated time [s]")
-    decay.add_argument("--dt", type=positive_float, default=0.05, help="time step [s]")
+    decay.add_argument("--dt", type=time_step, default=0.05, help="time step [s], 0.001 .. 1")
     decay.add_argument("--no-load", action="store_true", help="the ship without the suspended load")
     decay.add_argument("--out", metavar="FILE.csv", help="write the time series (SI units, one row a step)")
     decay.add_argument("--json", action="store_true", help="print JSON")

@@ -6,7 +6,7 @@ import argparse
 import math
 from typing import TYPE_CHECKING
 
-from hooksim_core.cli import finite_float, positive_float, print_json
+from hooksim_core.cli import bounded_float, finite_float, positive_float, print_json
 from hooksim_core.errors import InputError
 
 if TYPE_CHECKING:  # numpy is imported when the command runs
@@ -57,6 +57,7 @@ def cmd_hydrostatics(args: argparse.Namespace) -> int:
     from hooksim_core.case_study import load_vessel_data
     from hooksim_core.hydro.hydrostatics import gz_curve, lever_in_wave
     from hooksim_core.io.offsets import load_hull
+    from hooksim_core.waves.seaway import MAX_STEEPNESS
 
     data = load_vessel_data(args.vessel)
     vessel = data.vessel
@@ -66,13 +67,18 @@ def cmd_hydrostatics(args: argparse.Namespace) -> int:
             f'{args.vessel}: no [hull] table: give the hull as [hull] offsets_file = "<file>.offsets" '
             "(relative to the vessel file; see docs/hull-format.md) or --hull FILE"
         )
+    height = args.wave_height_m if args.wave_height_m is not None else vessel.length_pp_m / 25.0
+    if height < 0.0:
+        raise InputError(f"--wave-height-m {height}: must be >= 0 [m]")
+    if height > MAX_STEEPNESS * vessel.length_pp_m:
+        raise InputError(
+            f"--wave-height-m {height:g}: at most L_pp / 7 = {MAX_STEEPNESS * vessel.length_pp_m:.3g} [m] "
+            "(a steeper wave of length L_pp breaks)"
+        )
     curve = gz_curve(hull, vessel, args.heel_max_deg, args.heel_step_deg, free_trim=not args.fixed_trim)
     fc = curve.condition
     up = fc.upright
     gz_max, gz_max_heel = curve.maximum()
-    height = args.wave_height_m if args.wave_height_m is not None else vessel.length_pp_m / 25.0
-    if height < 0.0:
-        raise InputError(f"--wave-height-m {height}: must be >= 0 [m]")
     amidships = 0.5 * (hull.x_m[0] + hull.x_m[-1]) - fc.lcg_m  # from the CG, forward
     crest, trough = (
         lever_in_wave(hull, vessel, curve.heel_rad, height, x_c, free_trim=not args.fixed_trim)
@@ -159,13 +165,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--heel-max-deg", type=positive_float, default=60.0, help="largest heel of the curves [deg]"
     )
-    p.add_argument("--heel-step-deg", type=positive_float, default=2.5, help="heel step of the curves [deg]")
+    p.add_argument(
+        "--heel-step-deg",
+        type=bounded_float(0.1, 89.0, "deg"),
+        default=2.5,
+        help="heel step of the curves [deg], 0.1 .. 89",
+    )
     p.add_argument(
         "--wave-height-m",
         type=finite_float,
         default=None,
-        help="crest-to-trough height of the wave of length L_pp for the crest/trough curves [m] "
-        "(default: L_pp / 25)",
+        help="crest-to-trough height of the wave of length L_pp for the crest/trough curves [m], "
+        "0 .. L_pp / 7 (default: L_pp / 25)",
     )
     p.add_argument(
         "--fixed-trim", action="store_true", help="balance sinkage only, no free trim (default: free trim)"

@@ -11,6 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hooksim_core.cli import (
+    TP_MAX_S,
     add_model_args,
     angle_deg,
     check_run_size,
@@ -39,6 +40,15 @@ def _number(text: str) -> float:
 
 
 def _sea_state(args: argparse.Namespace) -> SeaState:
+    sea = _given_sea_state(args)
+    if sea.tp_s > TP_MAX_S:
+        raise InputError(
+            f"peak period Tp = {sea.tp_s:g} s is out of range: must be <= {TP_MAX_S:g} [s] (swell)"
+        )
+    return sea
+
+
+def _given_sea_state(args: argparse.Namespace) -> SeaState:
     from hooksim_core.waves.seaway import SeaState
 
     spectrum = _SPECTRUM_NAMES[args.spectrum]

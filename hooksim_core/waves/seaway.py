@@ -542,16 +542,19 @@ class TimeGrid:
 def _fft_length(n: int) -> int:
     """The smallest 5-smooth multiple of 256 >= n.  pocketfft runs radix-4 passes on the factor 2^8: from
     30,000 points on this is 5 to 15 % faster than the smallest 5-smooth length (measured with numpy 2.4),
-    and never more than a few % slower.  The choice fixes d omega, so it must not depend on the machine."""
-    m = -(-n // 256) * 256
-    while True:
-        r = m
-        for p in (2, 3, 5):
-            while r % p == 0:
-                r //= p
-        if r == 1:
-            return m
-        m += 256
+    and never more than a few % slower.  The choice fixes d omega, so it must not depend on the machine.
+    Found among the products 3^b 5^c 2^a (a few hundred, any n: the memory estimates ask for 1e13 points)."""
+    k = -(-n // 256)  # the least 5-smooth k >= this, times 256
+    best = 1 << max(0, (k - 1).bit_length())
+    p5 = 1
+    while p5 < best:
+        m = p5
+        while m < best:
+            candidate = m << max(0, (-(-k // m) - 1).bit_length())  # m 2^a >= k, a as small as can be
+            best = min(best, candidate)
+            m *= 3
+        p5 *= 5
+    return 256 * best
 
 
 def batch_band(sea_state: SeaState, grid: TimeGrid, tail: float = DEFAULT_TAIL) -> tuple[int, int]:

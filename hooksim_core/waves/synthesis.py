@@ -115,6 +115,7 @@ CHANNEL_SIGNALS = _channel_signals()
 ALL_SIGNALS = tuple(range(N_SIGNALS))
 DEFAULT_CHUNK_S = 30.0  # the integrator benchmark's chunk: the inputs of a chunk stay in cache
 DEFAULT_BLOCK = 32  # realisations per FFT block: two of the kernel's 16-lane blocks, one per core
+FFT_SAMPLE_S = 30e-9  # rough wall time of fft_signals per sample of a signal, two cores [s]
 
 
 def _threads(threads: int | None) -> int:
@@ -458,6 +459,17 @@ def fft_signals(
     return out
 
 
+def fft_work_bytes(grid: TimeGrid, n_realisations: int, n_signals: int, threads: int | None = None) -> int:
+    """Memory of :func:`fft_signals` besides its output [bytes]: each worker's spectrum of the realisation it
+    synthesises (n_signals, up to n_fft / 2 + 1, complex), at most one row (n_signals, n_fft) of float64."""
+    return 8 * n_signals * grid.n_fft * min(_threads(threads), n_realisations)
+
+
+def fft_seconds(grid: TimeGrid, n_realisations: int, n_signals: int) -> float:
+    """Rough wall time of :func:`fft_signals` on two cores [s]."""
+    return FFT_SAMPLE_S * n_realisations * n_signals * grid.n_fft
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def _height_and_crest_rows(rows: npt.NDArray[np.float64], length: float) -> None:
     """In place, rows (N_INPUTS, n) in channel order: the equivalent wave's a, b -> H, x_c [m]."""
@@ -682,6 +694,23 @@ class BatchSynthesis:
                     series, self.length_m, 2 * s0, 2 * s1 + 1, elevation, threads=1, pool=pool
                 )
                 yield InputChunk(s0 * self.grid.dt_s, inputs, elevation_m, lanes, b, s1 == n_steps)
+
+
+def iter_chunks_bytes(
+    grid: TimeGrid,
+    n_realisations: int,
+    chunk_s: float = DEFAULT_CHUNK_S,
+    block: int = DEFAULT_BLOCK,
+    threads: int | None = None,
+    elevation: bool = True,
+) -> int:
+    """Memory of :meth:`BatchSynthesis.iter_chunks` (same arguments) [bytes]: the block's series over the
+    whole run, the workers' spectra and one chunk of inputs."""
+    lanes = min(block, n_realisations)
+    n_signals = N_SIGNALS if elevation else len(INPUT_SIGNALS)
+    chunk_samples = 2 * min(max(1, int(round(chunk_s / grid.dt_s))), grid.n_steps) + 1
+    chunk = chunk_samples * lanes * (N_INPUTS + int(elevation))
+    return 8 * (lanes * n_signals * grid.n_fft + chunk) + fft_work_bytes(grid, lanes, n_signals, threads)
 
 
 def iter_input_chunks(
