@@ -157,6 +157,8 @@ class CapabilityAdvisor(Node):
         table_file = p["table_file"]
         self.table_function = p["table_function"]
         self.vessel_choices = {spec.name: p[spec.name] for spec in vessel_parameters()}
+        # Bad files or choices stop the node now, not a table computation later.
+        self.base_lift = case_study.load_from_parameters(self.vessel_choices)[1]
         window, period = p["heading_window_s"], p["publish_period_s"]
         self.frame_id = p["frame_id"]
         self.settings = self._settings({})
@@ -256,7 +258,7 @@ class CapabilityAdvisor(Node):
         return None
 
     def _base_config(self) -> LiftConfig:
-        return LiftConfig.of(case_study.load_lift(self.vessel_choices["lift_file"] or None))
+        return LiftConfig.of(self.base_lift)
 
     def _start_job(self, config: LiftConfig) -> None:
         job = TableJob(config, f"computed by {self.table_function}", started_s=time.monotonic())
