@@ -39,32 +39,6 @@ if TYPE_CHECKING:
 MAX_WARMUP_S = 86_400.0  # a day: far beyond any start-up transient
 
 
-def number_list(text: str, wrap_360: bool = False) -> list[float]:
-    """ "7,9.5,12" or "start:stop:step" (stop included when on the grid; with wrap_360, 360 = 0 dropped)."""
-    try:
-        if ":" in text:
-            start, stop, step = (float(x) for x in text.split(":"))
-            if not step > 0 or stop < start:
-                raise ValueError
-            n = int(math.floor((stop - start) / step + 1e-9)) + 1
-            values = [start + i * step for i in range(n)]
-        else:
-            values = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: give numbers separated by commas (7,9.5,12) or start:stop:step with step > 0"
-        ) from None
-    if wrap_360:
-        values = [v for v in values if v < 360.0 - 1e-9]
-    if not values or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r}: the list is empty or not finite")
-    return values
-
-
-def _headings(text: str) -> list[float]:
-    return number_list(text, wrap_360=True)
-
-
 def _progress(label: str, quiet: bool) -> ProgressBar:
     from hooksim_core.progress import ProgressBar
 
@@ -173,8 +147,6 @@ def cmd_rao(args: argparse.Namespace) -> int:
     data, lift = load_descriptions(args)
     vessel = data.vessel
     if args.tugger_damping is not None:
-        if not 0.0 <= args.tugger_damping <= 2.0:
-            raise InputError(f"--tugger-damping {args.tugger_damping} is out of range: 0 .. 2 of critical")
         lift = dataclasses.replace(lift, tugger_damping_ratio=args.tugger_damping)
     omega = np.linspace(args.omega_min, args.omega_max, 1201)
     model = data.model(lift)
@@ -232,8 +204,6 @@ def cmd_capability(args: argparse.Namespace) -> int:
     check_capability(args)
     vessel = data.vessel
     criteria = [Criterion.parse(c) for c in (args.criterion or ["relative:0.2", "absolute:0.2"])]
-    if not args.tol_m > 0:
-        raise InputError(f"--tol-m {args.tol_m} must be > 0 [m]")
     model, response = data.model(lift), data.linear_response()
     _say_model(data, args)
     bar = _progress("capability", args.quiet)
