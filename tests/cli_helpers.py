@@ -1,9 +1,12 @@
-"""The hooksim command line in a child process, as a user runs it (for the CLI tests)."""
+"""The hooksim command line as a user runs it, for the CLI tests: in a child process, or in this process
+(quicker: the imports and compiled kernels are already loaded)."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
+
+import pytest
 
 
 def hooksim(*args: str, check: bool = True, timeout: float = 300.0) -> subprocess.CompletedProcess:
@@ -14,3 +17,19 @@ def hooksim(*args: str, check: bool = True, timeout: float = 300.0) -> subproces
     if check:
         assert result.returncode == 0, result.stderr
     return result
+
+
+def in_process(capsys: pytest.CaptureFixture[str], *args: str, check: bool = False) -> tuple[int, str, str]:
+    """Run ``hooksim args...`` in this process: (exit code, stdout, stderr); with ``check``, assert that it
+    exited 0."""
+    from hooksim_core.cli import main
+
+    capsys.readouterr()
+    try:
+        code = main(list(args))
+    except SystemExit as exc:  # --help
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    if check:
+        assert code == 0, err
+    return code, out, err

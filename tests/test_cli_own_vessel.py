@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import in_process as hooksim
 
 from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import Criterion
@@ -24,16 +25,6 @@ from hooksim_core.waves.seaway import SeaState
 
 CG_IN_CAPYTAINE_M = ("0", "0", "-0.5")  # the CG in Capytaine's frame (z = 0 on the free surface) [m]
 SMALL_CAPABILITY = ("--tp", "9.5", "--headings-deg", "60,90", "--seeds", "1", "--duration", "300")
-
-
-def hooksim(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
-    """The command line in this process: (exit code, stdout, stderr)."""
-    from hooksim_core.cli import main
-
-    capsys.readouterr()
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture(scope="module")

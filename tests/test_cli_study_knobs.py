@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from cli_helpers import in_process
 
 from hooksim_core import case_study
 from hooksim_core.analyses.capability_search import Criterion
@@ -18,13 +19,7 @@ SMALL = ("--tp", "9.5", "--headings-deg", "90,150", "--seeds", "3", "--duration"
 
 
 def hooksim_json(capsys: pytest.CaptureFixture[str], *args: str) -> dict:
-    from hooksim_core.cli import main
-
-    capsys.readouterr()
-    code = main([*args, "--json"])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    return json.loads(out)
+    return json.loads(in_process(capsys, *args, "--json", check=True)[1])
 
 
 def limits(summary: dict) -> np.ndarray:

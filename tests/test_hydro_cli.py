@@ -6,24 +6,14 @@ import sys
 
 import numpy as np
 import pytest
+from cli_helpers import in_process
 
 from hooksim_core import case_study
 from hooksim_core.io.hydro_npz import load_database
 
 
 def hooksim(capsys, *args: str, check: bool = True) -> tuple[int, str, str]:
-    """Run the command line in this process: (exit code, stdout, stderr)."""
-    from hooksim_core.cli import main
-
-    capsys.readouterr()
-    try:
-        code = main(list(args))
-    except SystemExit as exc:  # --help
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    if check:
-        assert code == 0, err
-    return code, out, err
+    return in_process(capsys, *args, check=check)
 
 
 # In a fresh interpreter with the hydro extra hidden: the core imports and `hydro info` works.
