@@ -11,23 +11,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from hooksim_core.cli import finite_float, positive_float, print_json
+from hooksim_core.cli import Parser, finite_float, positive_float, positive_int, print_json
 
 
 def _non_negative_float(text: str) -> float:
     value = finite_float(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
     return value
 
 
@@ -144,7 +134,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     rec.add_argument(
         "--chunk-size",
-        type=_positive_int,
+        type=positive_int,
         default=1024 * 1024,
         metavar="BYTES",
         help="uncompressed chunk size [bytes] (default: 1048576)",
@@ -165,7 +155,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     rec.add_argument(
         "--qos-depth",
-        type=_positive_int,
+        type=positive_int,
         default=1000,
         metavar="N",
         help="keep-last depth of the recorder's subscriptions [messages] (default: 1000)",
@@ -207,7 +197,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     play.add_argument(
         "--qos-depth",
-        type=_positive_int,
+        type=positive_int,
         default=100,
         metavar="N",
         help="keep-last depth of the publishers when the bag records none [messages] (default: 100)",
@@ -274,7 +264,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     export.add_argument("--csv", required=True, metavar="OUT.csv", help="the CSV file to write")
     export.add_argument(
         "--max-array",
-        type=_positive_int,
+        type=positive_int,
         default=64,
         metavar="N",
         help="an array longer than N elements becomes one JSON cell instead of N columns (default: 64)",
@@ -303,7 +293,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     handling of ``hooksim_core.cli.run``."""
     from hooksim_core.cli import run
 
-    parser = argparse.ArgumentParser(prog="hooksim", description="hooksim's MCAP commands")
+    parser = Parser(prog="hooksim", description="hooksim's MCAP commands")
     parser.set_defaults(handler=None)
     register(parser.add_subparsers(title="commands", metavar="COMMAND"))
     return run(parser, argv)
