@@ -279,6 +279,8 @@ def run_python(
 # Message definitions (ros2msg, rosbag2 layout)
 # ---------------------------------------------------------------------------------------------------------
 
+# rosbag2_cpp's LocalMessageDefinitionSource (Jazzy), transcribed: its PRIMITIVE_TYPES (plus wstring, which
+# hooksim treats as primitive where rosbag2 would fall back to IDL) and its MSG_FIELD_TYPE_REGEX.
 _PRIMITIVES = {
     "bool",
     "byte",
@@ -296,6 +298,7 @@ _PRIMITIVES = {
     "string",
     "wstring",
 }
+_ROSBAG2_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+", re.ASCII)
 ROS2MSG_DELIMITER = "=" * 80
 
 
@@ -305,54 +308,42 @@ def msg_file(type_name: str, share: Path = SHARE_DIR) -> Path:
     return share / pkg / "msg" / f"{rest.rpartition('/')[2]}.msg"
 
 
-def _field_types(text: str, pkg: str) -> list[str]:
-    """The non-primitive field types of a .msg text, as ``pkg/msg/Type``, in order of appearance."""
-    found: list[str] = []
-    for raw in text.splitlines():
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
-        base = re.split(r"[\[<]", line.split()[0], maxsplit=1)[0]  # drop [N], [<=N], <=N
-        if base in _PRIMITIVES:
-            continue
-        parts = base.split("/")
-        if len(parts) == 1:
-            name = f"{pkg}/msg/{parts[0]}"
-        elif len(parts) == 2:
-            name = f"{parts[0]}/msg/{parts[1]}"
-        else:
-            name = base
-        if name not in found:
-            found.append(name)
-    return found
+def _rosbag2_deps(text: str, package: str) -> list[str]:
+    """parse_msg_dependencies: a std::set of the field types as written, same-package ones prefixed."""
+    deps = set()
+    for match in _ROSBAG2_FIELD_TYPE.finditer(text):
+        if match.group(1) not in _PRIMITIVES:
+            deps.add(match.group(1) if "/" in match.group(1) else package + "/" + match.group(1))
+    return sorted(deps)
+
+
+def _rosbag2_full_text(type_name: str, share: Path) -> tuple[str, list[str]]:
+    """get_full_text: (the concatenated text, the names of the MSG: sections in order)."""
+    seen: set[str] = set()
+    order: list[str] = []
+
+    def append_recursive(name: str) -> str:
+        result = msg_file(name, share).read_bytes().decode("utf-8")
+        for dep in _rosbag2_deps(result, name.split("/")[0]):
+            if dep not in seen:
+                seen.add(dep)
+                order.append(dep)
+                result += "\n" + ROS2MSG_DELIMITER + "\nMSG: " + dep + "\n" + append_recursive(dep)
+        return result
+
+    return append_recursive(type_name), order
 
 
 def ros2msg_dependencies(type_name: str, share: Path = SHARE_DIR) -> list[str]:
-    """All message types ``type_name`` depends on, depth first, each once (``pkg/msg/Type``)."""
-    order: list[str] = []
-
-    def visit(name: str) -> None:
-        for dep in _field_types(msg_file(name, share).read_text(encoding="utf-8"), name.split("/")[0]):
-            if dep not in order and dep != type_name:
-                order.append(dep)
-                visit(dep)
-
-    visit(type_name)
-    return order
+    """The names of the ``MSG:`` sections rosbag2 writes for ``type_name``, in order (as written)."""
+    return _rosbag2_full_text(type_name, share)[1]
 
 
 def ros2msg_schema(type_name: str, share: Path = SHARE_DIR) -> str:
-    """The complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``) as rosbag2 writes it: the
-    type's own .msg text, then each dependency after a line of 80 ``=`` and a line ``MSG: pkg/msg/Dep``."""
-
-    def text_of(name: str) -> str:
-        text = msg_file(name, share).read_text(encoding="utf-8")
-        return text if text.endswith("\n") else text + "\n"
-
-    parts = [text_of(type_name)]
-    for dep in ros2msg_dependencies(type_name, share):
-        parts.append(f"{ROS2MSG_DELIMITER}\nMSG: {dep}\n{text_of(dep)}")
-    return "".join(parts)
+    """The complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``) as rosbag2 Jazzy writes it: the
+    .msg file as installed, then depth first, dependencies sorted and each once, ``"\n" + 80 "=" + "\nMSG: "
+    + name as written + "\n"`` and the dependency's .msg file."""
+    return _rosbag2_full_text(type_name, share)[0]
 
 
 # ---------------------------------------------------------------------------------------------------------

@@ -172,14 +172,14 @@ def test_seastate_serialization_round_trip(values: dict[str, Any]) -> None:
 
 
 def test_schema_text_follows_the_rosbag2_layout() -> None:
-    assert ros2msg_dependencies(TYPE_NAME) == ["std_msgs/msg/Header", "builtin_interfaces/msg/Time"]
+    assert ros2msg_dependencies(TYPE_NAME) == ["std_msgs/Header", "builtin_interfaces/Time"]
     schema = ros2msg_schema(TYPE_NAME)
     own = (SHARE_DIR / "hooksim_msgs" / "msg" / "SeaState.msg").read_text(encoding="utf-8")
-    assert schema.startswith(own)
-    sections = schema.split("=" * 80 + "\n")
+    assert schema.startswith(own + "\n")
+    sections = schema.split("\n" + "=" * 80 + "\n")
     assert [s.splitlines()[0] for s in sections[1:]] == [
-        "MSG: std_msgs/msg/Header",
-        "MSG: builtin_interfaces/msg/Time",
+        "MSG: std_msgs/Header",
+        "MSG: builtin_interfaces/Time",
     ]
 
 
