@@ -21,9 +21,11 @@ VPY := $(VENV)/bin/python
 STAMPS := $(VENV)/.stamps
 LOGS := build/logs
 RUN_STEP := tools/run_step.sh
-MSG_PKG := msg_schemas/hooksim_msgs
-# Every file and folder of the package: a folder's time changes when a file is added or removed.
-MSG_SOURCES := $(shell find $(MSG_PKG) 2>/dev/null)
+# The npm project of the Foxglove parser tests, and the file npm ci writes last (the step's stamp).
+FOXGLOVE_DIR := tests/foxglove
+FOXGLOVE_NPM := $(FOXGLOVE_DIR)/node_modules/.package-lock.json
+# Our interface packages under msg_schemas/: hooksim_msgs, and tf2_msgs (TFMessage: no tf2 wheel ships it).
+MSG_PKGS := hooksim_msgs tf2_msgs
 
 # A Python started from here must run the venv's own start-up hook (it sets LD_LIBRARY_PATH and re-executes
 # once), not inherit the "already done" flag of some other venv's Python that started make.
@@ -82,7 +84,7 @@ setup:
 	@if command -v flock >/dev/null; then flock build/setup.lock $(MAKE) --no-print-directory _setup; \
 	else $(MAKE) --no-print-directory _setup; fi
 
-_setup: $(STAMPS)/interfaces $(STAMPS)/numba-cache
+_setup: $(STAMPS)/interfaces $(STAMPS)/numba-cache $(FOXGLOVE_NPM)
 
 # Step 'python' + 'venv': check the interpreter, then (re)create .venv with an up-to-date pip when the venv
 # is missing or was made by another interpreter. Runs every time (it is quick); the stamp holds the
@@ -114,9 +116,16 @@ $(STAMPS)/cmake-paths: $(STAMPS)/pip tools/fix_ros_cmake_paths.py
 	@$(RUN_STEP) --summary cmake-paths $(LOGS)/cmake-paths.log $(VPY) tools/fix_ros_cmake_paths.py
 	@touch $@
 
-# Step 'interfaces': build msg_schemas/hooksim_msgs with CMake and install it into the venv.
-$(STAMPS)/interfaces: $(STAMPS)/cmake-paths tools/build_interfaces.sh $(MSG_SOURCES)
-	@$(RUN_STEP) --summary interfaces $(LOGS)/interfaces.log tools/build_interfaces.sh $(VENV) $(MSG_PKG) build/hooksim_msgs
+# Step 'interfaces-<pkg>': build msg_schemas/<pkg> with CMake and install it into the venv, again when any
+# file or folder of the package changes (a folder's time changes when a file is added or removed).
+define INTERFACE_STEP
+$(STAMPS)/interfaces-$(1): $(STAMPS)/cmake-paths tools/build_interfaces.sh $(shell find msg_schemas/$(1) 2>/dev/null)
+	@$(RUN_STEP) --summary interfaces-$(1) $(LOGS)/interfaces-$(1).log tools/build_interfaces.sh $(VENV) msg_schemas/$(1) build/$(1)
+	@touch $$@
+endef
+$(foreach pkg,$(MSG_PKGS),$(eval $(call INTERFACE_STEP,$(pkg))))
+
+$(STAMPS)/interfaces: $(MSG_PKGS:%=$(STAMPS)/interfaces-%)
 	@touch $@
 
 # Step 'numba-cache': numba checks only a cached kernel's own file, not the files it inlines from
@@ -125,5 +134,18 @@ CORE_SOURCES := $(shell find hooksim_core -name '*.py' 2>/dev/null)
 $(STAMPS)/numba-cache: $(STAMPS)/venv $(CORE_SOURCES)
 	@find hooksim_core -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
 	@touch $@
+
+# Step 'foxglove-npm': the npm libraries the Foxglove app reads MCAP files with, for the tests
+# (tests/foxglove/, pinned by its package-lock.json); npm ci runs again only when the lock file changes (the
+# hidden node_modules/.package-lock.json it writes is the stamp). Not fatal: without npm or the registry the
+# set-up goes on, and the tests that need the libraries fail saying how to install them.
+$(FOXGLOVE_NPM): $(FOXGLOVE_DIR)/package-lock.json
+	@if ! command -v npm >/dev/null; then \
+	  echo "hooksim setup: step 'foxglove-npm' skipped: no npm here (the Foxglove parser tests skip without node)" >&2; \
+	elif $(RUN_STEP) foxglove-npm $(LOGS)/foxglove-npm.log npm ci --prefix $(FOXGLOVE_DIR) --no-audit --no-fund; then \
+	  touch $@; \
+	else \
+	  echo "hooksim setup: step 'foxglove-npm' failed (offline? npm registry unreachable?): the Foxglove parser tests fail until 'npm ci --prefix $(FOXGLOVE_DIR)' succeeds" >&2; \
+	fi
 
 FORCE:

@@ -4,12 +4,13 @@ diagnostics, and ``run_node`` (the ``main()`` of demo_nodes_py).  Message <-> co
 
 QoS (README, "ROS 2 topics"):
 
-- ``LATCHED_QOS``: state that a late subscriber must still get (advice, true sea state, lift config):
-  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1.
-- ``STREAM_QOS``: periodic streams (poses, load state, estimates, diagnostics): RELIABLE, VOLATILE,
-  KEEP_LAST 100.  A RELIABLE publisher serves both reliable and best-effort subscribers; the deep history
-  lets a reliable reader (a recorder) catch up on the bursts a fast-forwarded simulator sends on a busy
-  machine (with 10, 2.5 % of the demo's stream samples were overwritten before the recorder had them).
+- ``LATCHED_QOS``: state that a late subscriber must still get (advice, true sea state, lift config,
+  ``/tf_static``): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (tf2_ros's StaticTransformBroadcaster's).
+- ``STREAM_QOS``: periodic streams (poses, load state, estimates, diagnostics, ``/tf``): RELIABLE, VOLATILE,
+  KEEP_LAST 100 (tf2_ros's TransformBroadcaster's).  A RELIABLE publisher serves both reliable and
+  best-effort subscribers; the deep history lets a reliable reader (a recorder) catch up on the bursts a
+  fast-forwarded simulator sends on a busy machine (with 10, 2.5 % of the demo's stream samples were
+  overwritten before the recorder had them).
 - ``SENSOR_SUB_QOS``: how our nodes subscribe to streams: BEST_EFFORT, KEEP_LAST 100, which matches any
   publisher (REP-2003: subscribers of sensor data use best effort); deep enough for a simulator's bursts.
 """
@@ -63,6 +64,8 @@ POSE_SUB_QOS = QoSProfile(
 WORLD_FRAME = "world"  # earth-fixed ENU (REP-103), origin at the ship's CG in calm-water equilibrium
 SHIP_FRAME = "base_link"  # ship frame at the CG: x forward, y to port, z up
 CRANE_FRAME = "crane_foundation"  # parallel to base_link, origin at the crane foundation point
+TIP_FRAME = "crane_tip"  # parallel to base_link, origin at the crane tip
+LOAD_FRAME = "load"  # parallel to base_link, origin at the load's centre of mass
 
 # ------------------------------------------------------------------------------------------------ time
 

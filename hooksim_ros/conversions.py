@@ -4,8 +4,9 @@
 - ``hooksim_msgs/LiftConfig`` <-> :class:`hooksim_core.model.description.LiftConfig`;
 - :class:`hooksim_core.onboard.advisor.Advice` -> ``hooksim_msgs/CapabilityAdvice``;
 - ``geometry_msgs/PoseStamped`` -> the ship yaw (REP-103);
-- a simulator sample (:mod:`hooksim_core.onboard.live`) -> the pose, twist, IMU, load and crane messages,
-  filled in place (the simulator reuses its message objects for every sample).
+- a simulator sample (:mod:`hooksim_core.onboard.live`) -> the pose, twist, IMU, load and crane messages
+  and the ``/tf`` transforms, filled in place (the simulator reuses its message objects for every sample);
+- the lift -> the ``/tf_static`` transforms (REP-105 frames: docs/conventions.md).
 
 Stamps: :func:`hooksim_ros.common.stamp_to_s` and :func:`hooksim_ros.common.s_to_stamp`.
 """
@@ -18,13 +19,14 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
+from geometry_msgs.msg import PointStamped, PoseStamped, TransformStamped, TwistStamped, WrenchStamped
 from hooksim_msgs.msg import CapabilityAdvice, LoadState
 from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
 from hooksim_msgs.msg import SeaState as SeaStateMsg
 from sensor_msgs.msg import Imu
+from tf2_msgs.msg import TFMessage
 
-from hooksim_core.model.description import LiftConfig
+from hooksim_core.model.description import Lift, LiftConfig
 from hooksim_core.model.dynamics import (
     O_ALPHA,
     O_BETA,
@@ -35,7 +37,7 @@ from hooksim_core.model.dynamics import (
     O_TENSION,
 )
 from hooksim_core.onboard.advisor import Advice
-from hooksim_core.onboard.live import ShipKinematics
+from hooksim_core.onboard.live import ShipKinematics, quaternion_zyx
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.common import s_to_stamp, stamp_to_s
@@ -176,3 +178,85 @@ def fill_wrench(msg: WrenchStamped, stamp: Time, outputs: Sequence[float]) -> No
     force, torque = msg.wrench.force, msg.wrench.torque
     force.x, force.y, force.z = outputs[O_ROPE_FORCE : O_ROPE_FORCE + 3]
     torque.x, torque.y, torque.z = outputs[O_MOMENT : O_MOMENT + 3]
+
+
+# -------------------------------------------------------------------------------------------- frames
+
+
+def transform_stamped(
+    stamp: Time,
+    parent_frame: str,
+    child_frame: str,
+    translation_m: Sequence[float] = (0.0, 0.0, 0.0),
+    rotation_xyzw: Sequence[float] = (0.0, 0.0, 0.0, 1.0),
+) -> TransformStamped:
+    """The transform parent -> child: the child's origin [m] and attitude (unit quaternion) in the parent."""
+    msg = TransformStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = parent_frame
+    msg.child_frame_id = child_frame
+    t, q = msg.transform.translation, msg.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in translation_m)
+    q.x, q.y, q.z, q.w = (float(v) for v in rotation_xyzw)
+    return msg
+
+
+def static_transforms(
+    stamp: Time, lift: Lift, ship_frame: str, crane_frame: str, tip_frame: str
+) -> TFMessage:
+    """``/tf_static``: base_link -> crane_foundation and base_link -> crane_tip (both parallel to base_link),
+    in one message as tf2_ros's StaticTransformBroadcaster sends them (a latched topic keeps one message)."""
+    return TFMessage(
+        transforms=[
+            transform_stamped(stamp, ship_frame, crane_frame, lift.crane_foundation_ship_m.tolist()),
+            transform_stamped(stamp, ship_frame, tip_frame, lift.crane_tip_ship_m.tolist()),
+        ]
+    )
+
+
+def dynamic_transforms(world_frame: str, ship_frame: str, tip_frame: str, load_frame: str) -> TFMessage:
+    """``/tf`` to be filled by :func:`fill_dynamic_transforms`: world -> base_link, crane_tip -> load."""
+    stamp = Time()
+    return TFMessage(
+        transforms=[
+            transform_stamped(stamp, world_frame, ship_frame),
+            transform_stamped(stamp, tip_frame, load_frame),
+        ]
+    )
+
+
+def _to_frame(q: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
+    """The components in a frame of attitude ``q`` (x, y, z, w; unit) of a vector ``v`` of its parent:
+    q* v q = v - 2 w (u x v) + 2 u x (u x v) with u = (x, y, z)."""
+    x, y, z, w = q
+    vx, vy, vz = v
+    cx, cy, cz = y * vz - z * vy, z * vx - x * vz, x * vy - y * vx  # u x v
+    ccx, ccy, ccz = y * cz - z * cy, z * cx - x * cz, x * cy - y * cx  # u x (u x v)
+    return (vx - 2.0 * (w * cx - ccx), vy - 2.0 * (w * cy - ccy), vz - 2.0 * (w * cz - ccz))
+
+
+def fill_dynamic_transforms(
+    msg: TFMessage,
+    stamp: Time,
+    kinematics: ShipKinematics,
+    outputs: Sequence[float],
+    load_position_world_m: npt.NDArray[np.float64],
+    crane_tip_ship_m: Sequence[float],
+) -> None:
+    """world -> base_link = the ship's pose.  crane_tip -> load: the origin = the load's offset from the tip
+    in base_link axes, from its world position, so that world -> base_link -> crane_tip -> load puts the
+    load exactly at ``load/position``; the attitude = the swing R_ST = Ry(beta) Rx(alpha) (the load frame's
+    z axis points along the rope up to the tip, docs/conventions.md).  ``outputs``: a sample's output
+    channels as a list."""
+    ship, load = msg.transforms
+    ship.header.stamp = load.header.stamp = stamp
+    cx, cy, cz = kinematics.position_world_m
+    ship_t, ship_q = ship.transform.translation, ship.transform.rotation
+    ship_t.x, ship_t.y, ship_t.z = cx, cy, cz
+    ship_q.x, ship_q.y, ship_q.z, ship_q.w = kinematics.orientation_xyzw
+    px, py, pz = load_position_world_m.tolist()
+    bx, by, bz = _to_frame(kinematics.orientation_xyzw, (px - cx, py - cy, pz - cz))
+    tx, ty, tz = crane_tip_ship_m
+    load_t, load_q = load.transform.translation, load.transform.rotation
+    load_t.x, load_t.y, load_t.z = bx - tx, by - ty, bz - tz
+    load_q.x, load_q.y, load_q.z, load_q.w = quaternion_zyx(outputs[O_ALPHA], outputs[O_BETA], 0.0)

@@ -5,7 +5,7 @@ integrator, one output period per chunk) advanced against the wall clock at ``ti
 other value also publishes ``/clock`` for nodes with ``use_sim_time:=true``).  Runs endlessly (``duration_s``
 0) or until ``duration_s`` of simulated time, then exits.
 
-Publishes (REP-103 frames; QoS and rates in the README's topic table):
+Publishes (REP-103 axes, REP-105 frame names; QoS and rates in the README's topic table):
 
 - ``ship/pose`` geometry_msgs/PoseStamped, frame ``world`` (ENU): the CG and the attitude;
 - ``ship/twist`` geometry_msgs/TwistStamped, frame ``base_link``: CG velocity and angular velocity;
@@ -15,6 +15,8 @@ Publishes (REP-103 frames; QoS and rates in the README's topic table):
   at the foundation point): force = rope force on the crane tip, torque = foundation moment (x, y bending,
   z torsion);
 - ``sea_state/true`` hooksim_msgs/SeaState and ``lift/config`` hooksim_msgs/LiftConfig, latched, on change;
+- ``/tf`` tf2_msgs/TFMessage: world -> base_link (the pose) and crane_tip -> load, with every sample;
+  ``/tf_static``: base_link -> crane_foundation and base_link -> crane_tip, latched, on a lift change;
 - ``/clock`` (time_scale != 1) and ``/diagnostics`` (1 Hz wall: real-time factor, overruns, divergences).
 
 Sea state, heading and lift may change at run time (``ros2 param set`` or any parameter client): values are
@@ -44,6 +46,7 @@ from rclpy.publisher import Publisher
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu
+from tf2_msgs.msg import TFMessage
 
 from hooksim_core.case_study import load_from_parameters
 from hooksim_core.errors import HooksimError, InputError
@@ -63,9 +66,11 @@ from hooksim_ros.common import (
     CRANE_FRAME,
     ERROR,
     LATCHED_QOS,
+    LOAD_FRAME,
     OK,
     SHIP_FRAME,
     STREAM_QOS,
+    TIP_FRAME,
     WARN,
     WORLD_FRAME,
     ParameterSpec,
@@ -80,6 +85,8 @@ from hooksim_ros.common import (
     vessel_parameters,
 )
 from hooksim_ros.conversions import (
+    dynamic_transforms,
+    fill_dynamic_transforms,
     fill_imu,
     fill_load_state,
     fill_point,
@@ -88,6 +95,7 @@ from hooksim_ros.conversions import (
     fill_wrench,
     lift_config_msg,
     sea_state_msg,
+    static_transforms,
 )
 
 SEA_PARAMETERS = ("hs_m", "tp_s", "wave_direction_from_deg", "spreading_exponent", "jonswap_gamma")
@@ -170,6 +178,8 @@ def parameter_table(lift: Lift) -> tuple[ParameterSpec, ...]:
         spec("world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True),
         spec("ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True),
         spec("crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True),
+        spec("tip_frame", TIP_FRAME, "frame at the crane tip", read_only=True),
+        spec("load_frame", LOAD_FRAME, "frame at the load", read_only=True),
     )
 
 
@@ -184,7 +194,7 @@ class Simulator(Node):
         self.scenario_update_s = p["scenario_update_s"]
         self.wait_for_clock_subscribers = p["wait_for_clock_subscribers"]
         self.world_frame, self.ship_frame = p["world_frame"], p["ship_frame"]
-        self.crane_frame = p["crane_frame"]
+        self.crane_frame, self.tip_frame, self.load_frame = p["crane_frame"], p["tip_frame"], p["load_frame"]
         self.pacer = Pacer(p["time_scale"], p["output_rate_hz"], p["duration_s"])
 
         self.scenario = load_scenario(p["sea_state_scenario"]) if p["sea_state_scenario"] else None
@@ -226,6 +236,8 @@ class Simulator(Node):
         self.pub_wrench = stream(WrenchStamped, "crane/moment")
         self.pub_sea = self.create_publisher(SeaState, "sea_state/true", LATCHED_QOS)
         self.pub_lift = self.create_publisher(LiftConfigMsg, "lift/config", LATCHED_QOS)
+        self.pub_tf = stream(TFMessage, "/tf")
+        self.pub_tf_static = self.create_publisher(TFMessage, "/tf_static", LATCHED_QOS)
         self.pub_diag = stream(DiagnosticArray, "/diagnostics")
         self.pub_clock = stream(ClockMsg, "/clock") if self.pacer.time_scale != 1.0 else None
         self._messages()
@@ -242,6 +254,7 @@ class Simulator(Node):
         self.rtf = self.cpu_fraction = math.nan
         self._publish_sea_state()
         self._publish_lift_config()
+        self._publish_static_transforms()
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0, self._publish_diagnostics, clock=wall)
         self.stop_event = threading.Event()
@@ -308,6 +321,7 @@ class Simulator(Node):
         if lift is not None:
             self.live.set_lift(lift)
             self._publish_lift_config()
+            self._publish_static_transforms()
             self.get_logger().info(
                 f"lift: tip {lift.crane_tip_ship_m.tolist()} m, rope {lift.rope_length_m:g} m, "
                 f"load {lift.load_mass_kg:g} kg"
@@ -337,6 +351,7 @@ class Simulator(Node):
         self.m_twist.header.frame_id = self.m_imu.header.frame_id = self.ship_frame
         self.m_wrench.header.frame_id = self.crane_frame
         # A simulated MRU: no covariance known (all zeros, sensor_msgs/Imu).
+        self.m_tf = dynamic_transforms(self.world_frame, self.ship_frame, self.tip_frame, self.load_frame)
         self.m_clock = ClockMsg()
 
     def _publish_sample(self, sample: Sample) -> None:
@@ -347,7 +362,8 @@ class Simulator(Node):
         want_pose = self.pub_pose.get_subscription_count() > 0
         want_twist = self.pub_twist.get_subscription_count() > 0
         want_imu = self.pub_imu.get_subscription_count() > 0
-        if want_pose or want_twist or want_imu:
+        want_tf = self.pub_tf.get_subscription_count() > 0
+        if want_pose or want_twist or want_imu or want_tf:
             kinematics = ship_kinematics(sample)
             if want_pose:
                 fill_pose(self.m_pose, stamp, kinematics)
@@ -361,7 +377,7 @@ class Simulator(Node):
 
         want_load = self.pub_load.get_subscription_count() > 0
         want_point = self.pub_point.get_subscription_count() > 0
-        if want_load or want_point:
+        if want_load or want_point or want_tf:
             position, velocity = load_world(sample)
             if want_load:
                 fill_load_state(self.m_load, stamp, outputs, position, velocity)
@@ -369,6 +385,9 @@ class Simulator(Node):
             if want_point:
                 fill_point(self.m_point, stamp, position)
                 self.pub_point.publish(self.m_point)
+            if want_tf:
+                fill_dynamic_transforms(self.m_tf, stamp, kinematics, outputs, position, self.tip_ship_m)
+                self.pub_tf.publish(self.m_tf)
 
         if self.pub_wrench.get_subscription_count() > 0:
             fill_wrench(self.m_wrench, stamp, outputs)
@@ -382,6 +401,13 @@ class Simulator(Node):
     def _publish_lift_config(self) -> None:
         config = LiftConfig.of(self.live.lift)
         self.pub_lift.publish(lift_config_msg(config, self.pacer.stamp_s(self.live.time_s), self.ship_frame))
+
+    def _publish_static_transforms(self) -> None:
+        lift = self.live.lift
+        self.tip_ship_m = tuple(lift.crane_tip_ship_m.tolist())  # for /tf (floats: it runs every sample)
+        stamp = s_to_stamp(self.pacer.stamp_s(self.live.time_s))
+        frames = (self.ship_frame, self.crane_frame, self.tip_frame)
+        self.pub_tf_static.publish(static_transforms(stamp, lift, *frames))
 
     # -------------------------------------------------------------------------------------- stepping
 
