@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 import threading
-import time
 import tomllib
 from typing import Any
 
