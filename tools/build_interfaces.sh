@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Build our ROS 2 interface package (msg_schemas/hooksim_msgs) and install it into the venv prefix, so that
-# `import hooksim_msgs.msg` works in the venv with no environment variable at run time.
+# Build one of our ROS 2 interface packages (msg_schemas/hooksim_msgs, msg_schemas/tf2_msgs) and install it
+# into the venv prefix, so that `import hooksim_msgs.msg` works in the venv with no environment variable at
+# run time.
 #
 #   tools/build_interfaces.sh [VENV] [PKG_DIR] [BUILD_DIR]
 #   defaults:                 .venv  msg_schemas/hooksim_msgs  build/hooksim_msgs
