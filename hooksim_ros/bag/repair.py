@@ -1,4 +1,5 @@
-"""``hooksim bag repair``: complete an MCAP file cut short (its complete chunks are kept)."""
+"""``hooksim bag repair``: complete an MCAP file cut short (its complete chunks are kept), and bring the
+schemas an older hooksim wrote into rosbag2's layout."""
 
 from __future__ import annotations
 
@@ -8,8 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from hooksim_core import __version__ as HOOKSIM_VERSION
-from hooksim_ros.bag.layout import BagError
+from hooksim_ros.bag.layout import SCHEMA_ENCODING, BagError
 from hooksim_ros.bag.reader import scan
+from hooksim_ros.bag.schema import MessageTypeError, rewrite_ros2msg
 from hooksim_ros.bag.writer import BagWriter
 
 
@@ -18,10 +20,12 @@ def repair(
 ) -> dict[str, Any]:
     """Rewrite an MCAP file that was cut short (or damaged) into a complete one: every record before the
     first incomplete or damaged one is kept (schemas, channels, messages in file order, metadata,
-    attachments), and a fresh ``rosbag2`` metadata record, summary and footer are written.
+    attachments), and a fresh ``rosbag2`` metadata record, summary and footer are written. A ``ros2msg``
+    schema in the layout older hooksim versions wrote is rewritten in rosbag2's (from its own definitions,
+    :func:`hooksim_ros.bag.schema.rewrite_ros2msg`); the messages are kept byte for byte.
 
-    Without ``out`` the file is replaced (through a temporary file in the same folder). A complete file is
-    left alone unless ``force``.
+    Without ``out`` the file is replaced (through a temporary file in the same folder). A complete file with
+    current schemas is left alone unless ``force``.
     """
     import yaml
 
@@ -32,8 +36,15 @@ def repair(
     records = list(messages)
     if not state.has_header:
         raise BagError(f"{path}: nothing to repair: {state.problem or 'no header record'}")
-    if state.complete and not force:
-        return {"path": str(path), "repaired": False, "reason": "the file is complete already", "out": None}
+    schema_data = {sid: _current_schema(s.name, s.encoding, s.data) for sid, s in state.schemas.items()}
+    rewritten = sorted(s.name for sid, s in state.schemas.items() if schema_data[sid] != s.data)
+    if state.complete and not rewritten and not force:
+        return {
+            "path": str(path),
+            "repaired": False,
+            "reason": "the file is complete already and its schemas are in rosbag2's layout",
+            "out": None,
+        }
     if out is not None and target.exists() and target.resolve() != path.resolve() and not force:
         raise BagError(f"{target} exists already (choose another name, or remove it first)")
     tmp_dir = target.parent if target.parent.is_dir() else None
@@ -55,7 +66,8 @@ def repair(
         writer = BagWriter(tmp_name, overwrite=True, custom_data=custom)
         try:
             schema_ids = {
-                sid: writer.register_schema(s.name, s.encoding, s.data) for sid, s in state.schemas.items()
+                sid: writer.register_schema(s.name, s.encoding, schema_data[sid])
+                for sid, s in state.schemas.items()
             }
             channel_ids: dict[int, int] = {}
             for cid, c in state.channels.items():
@@ -83,12 +95,28 @@ def repair(
         if os.path.exists(tmp_name):
             os.unlink(tmp_name)
         raise
+    reasons = [state.problem] if state.problem else []
+    if rewritten:
+        reasons.append(f"{len(rewritten)} schemas in an older hooksim's layout")
     return {
         "path": str(path),
         "repaired": True,
-        "reason": state.problem or "rewritten on request",
+        "reason": "; ".join(reasons) or "rewritten on request",
+        "schemas_rewritten": rewritten,
         "out": str(target),
         "messages": kept,
         "topics": len(state.channels),
         "dropped_bytes": state.size - state.readable_bytes,
     }
+
+
+def _current_schema(name: str, encoding: str, data: bytes) -> bytes:
+    """A schema's data in rosbag2's layout: a ros2msg text rewritten if an older hooksim wrote it, anything
+    else (another encoding, a text that cannot be read) as it is."""
+    if encoding != SCHEMA_ENCODING:
+        return data
+    try:
+        text = rewrite_ros2msg(name, data.decode("utf-8"))
+    except (UnicodeDecodeError, MessageTypeError):
+        return data
+    return data if text is None else text.encode("utf-8")

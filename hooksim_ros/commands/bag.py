@@ -100,7 +100,7 @@ def cmd_repair(args: argparse.Namespace) -> int:
         print(f"{args.file}: {result['reason']}; nothing to do (--force rewrites it anyway)")
     else:
         print(
-            f"{result['out']}: complete again with {result['messages']} messages "
+            f"{result['out']}: rewritten with {result['messages']} messages "
             f"on {result['topics']} topics "
             f"({result['reason']}; {result['dropped_bytes']} bytes after the last complete record dropped)"
         )
@@ -274,10 +274,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     rep = tools.add_parser(
         "repair",
-        help="complete a bag that was cut short (recorder killed, disk full)",
+        help="complete a bag that was cut short (recorder killed, disk full); update older schemas",
         description="Rewrite an MCAP file that ends without its summary (the recorder was killed) or has "
         "damaged data into a complete file: everything before the first incomplete or damaged record is "
-        "kept, and a rosbag2 metadata record, the summary and the footer are written. In place unless --out.",
+        "kept, and a rosbag2 metadata record, the summary and the footer are written. Schemas written by an "
+        "older hooksim (MSG: pkg/msg/Type sections, which Foxglove cannot read) are rewritten in rosbag2's "
+        "layout from their own text; every message is kept as it is. In place unless --out.",
     )
     rep.add_argument("file", metavar="FILE.mcap")
     rep.add_argument(
