@@ -6,7 +6,8 @@
 - ``geometry_msgs/PoseStamped`` -> the ship yaw (REP-103);
 - a simulator sample (:mod:`hooksim_core.onboard.live`) -> the pose, twist, IMU, load and crane messages
   and the ``/tf`` transforms, filled in place (the simulator reuses its message objects for every sample);
-- the lift -> the ``/tf_static`` transforms (REP-105 frames: docs/conventions.md).
+- the lift -> the ``/tf_static`` transforms (REP-105 frames: docs/conventions.md);
+- the scene's geometry (:mod:`hooksim_core.onboard.scene`) -> ``visualization_msgs/Marker`` s.
 
 Stamps: :func:`hooksim_ros.common.stamp_to_s` and :func:`hooksim_ros.common.s_to_stamp`.
 """
@@ -19,12 +20,14 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PointStamped, PoseStamped, TransformStamped, TwistStamped, WrenchStamped
+from geometry_msgs.msg import Point, PointStamped, PoseStamped, TransformStamped, TwistStamped, WrenchStamped
 from hooksim_msgs.msg import CapabilityAdvice, LoadState
 from hooksim_msgs.msg import LiftConfig as LiftConfigMsg
 from hooksim_msgs.msg import SeaState as SeaStateMsg
 from sensor_msgs.msg import Imu
+from std_msgs.msg import ColorRGBA
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker
 
 from hooksim_core.model.description import Lift, LiftConfig
 from hooksim_core.model.dynamics import (
@@ -36,7 +39,7 @@ from hooksim_core.model.dynamics import (
     O_ROPE_FORCE,
     O_TENSION,
 )
-from hooksim_core.onboard.advisor import Advice
+from hooksim_core.onboard.advisor import GO, NO_GO, Advice
 from hooksim_core.onboard.live import ShipKinematics, quaternion_zyx
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.sea_state import EarthSeaState
@@ -260,3 +263,46 @@ def fill_dynamic_transforms(
     load_t, load_q = load.transform.translation, load.transform.rotation
     load_t.x, load_t.y, load_t.z = bx - tx, by - ty, bz - tz
     load_q.x, load_q.y, load_q.z, load_q.w = quaternion_zyx(outputs[O_ALPHA], outputs[O_BETA], 0.0)
+
+
+# --------------------------------------------------------------------------------------------- scene
+
+RGBA = tuple[float, float, float, float]
+ADVICE_COLOURS: dict[int, RGBA] = {GO: (0.1, 0.8, 0.2, 1.0), NO_GO: (0.9, 0.1, 0.1, 1.0)}
+UNKNOWN_COLOUR: RGBA = (0.6, 0.6, 0.6, 1.0)  # UNKNOWN, and before the first advice
+
+
+def advice_colour(status: int | None) -> RGBA:
+    """GO green, NO_GO red, anything else (UNKNOWN, no advice yet) grey."""
+    return ADVICE_COLOURS.get(status, UNKNOWN_COLOUR) if status is not None else UNKNOWN_COLOUR
+
+
+def marker(
+    stamp: Time,
+    frame_id: str,
+    ns: str,
+    kind: int,
+    colour: RGBA,
+    scale_m: Sequence[float] = (1.0, 1.0, 1.0),
+    points_m: npt.ArrayLike = (),
+    position_m: Sequence[float] = (0.0, 0.0, 0.0),
+    text: str = "",
+) -> Marker:
+    """One ADD marker (id 0 of its namespace ``ns``: a new one replaces it), frame-locked so that it moves
+    with its frame, no lifetime.  ``points_m``: shape (n, 3) [m] for line strips, arrows (tail, head) and
+    triangle lists; ``position_m``: the marker's origin in ``frame_id`` [m], axes parallel to it."""
+    msg = Marker()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.ns, msg.id, msg.type, msg.action = ns, 0, kind, Marker.ADD
+    msg.frame_locked = True
+    p = msg.pose.position
+    p.x, p.y, p.z = (float(v) for v in position_m)
+    msg.pose.orientation.w = 1.0
+    msg.scale.x, msg.scale.y, msg.scale.z = (float(v) for v in scale_m)
+    msg.color = ColorRGBA(r=colour[0], g=colour[1], b=colour[2], a=colour[3])
+    msg.points = [
+        Point(x=x, y=y, z=z) for x, y, z in np.asarray(points_m, dtype=float).reshape(-1, 3).tolist()
+    ]
+    msg.text = text
+    return msg

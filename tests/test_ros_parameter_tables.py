@@ -96,3 +96,9 @@ def test_advisor_parameters_are_documented() -> None:
     own = [spec for spec in parameter_table() if spec not in shared]
     assert len(own) == len(parameter_table()) - len(shared)
     check("capability advisor", own)
+
+
+def test_scene_parameters_are_documented() -> None:
+    from hooksim_ros.nodes.scene import PARAMETERS
+
+    check("scene", PARAMETERS)
