@@ -68,6 +68,9 @@ capability_advisor:
     stale_after_s: 600.0
     hysteresis_m: 0.1
     alpha_factor: 1.0
+scene:
+  ros__parameters:
+    use_sim_time: true
 """
 
 

@@ -31,8 +31,9 @@ NODES: dict[str, tuple[str, str]] = {
     "simulator": ("hooksim_ros.nodes.simulator", "simulator"),
     "sea-state": ("hooksim_ros.nodes.sea_state", "sea_state_source"),
     "advisor": ("hooksim_ros.nodes.advisor", "capability_advisor"),
+    "scene": ("hooksim_ros.nodes.scene", "scene"),
 }
-SUITE = ("simulator", "sea-state", "advisor")
+SUITE = ("simulator", "sea-state", "advisor", "scene")
 
 
 def node_command(name: str, ros_args: Sequence[str] = (), python: str = sys.executable) -> list[str]:

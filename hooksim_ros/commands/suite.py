@@ -9,7 +9,7 @@ import argparse
 
 from hooksim_core.cli import positive_float
 
-NODE_NAMES = ("simulator", "sea-state", "advisor")
+NODE_NAMES = ("simulator", "sea-state", "advisor", "scene")
 
 
 def cmd_node(args: argparse.Namespace) -> int:
@@ -42,7 +42,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     node = sub.add_parser(
         "node",
-        help="run one ROS 2 node of the suite (simulator, sea-state, advisor)",
+        help="run one ROS 2 node of the suite (simulator, sea-state, advisor, scene)",
         description="Run one node as its own process in any ROS 2 graph. ROS arguments follow as usual: "
         "--ros-args -p name:=value, --params-file FILE, -r old:=new, --log-level LEVEL. "
         "Parameters: docs/ros.md.",
@@ -54,9 +54,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     up = sub.add_parser(
         "up",
         help="start the whole ROS 2 suite as separate processes",
-        description="Start the simulator, the sea-state source and the capability advisor as separate "
-        "processes (there is no ros2 launch in the wheels). Ctrl-C or SIGTERM stops them all cleanly; when "
-        "one node exits, the others are stopped. Fast DDS shared memory is cleaned up at the end.",
+        description="Start the simulator, the sea-state source, the capability advisor and the scene as "
+        "separate processes (there is no ros2 launch in the wheels). SIGTERM or Ctrl-C stops all cleanly; "
+        "when one node exits, the others are stopped. Fast DDS shared memory is cleaned up at the end.",
     )
     up.add_argument(
         "--params",
