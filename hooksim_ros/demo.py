@@ -25,6 +25,7 @@ from pathlib import Path
 from hooksim_ros.launcher import SUITE, Suite, exit_code, fastdds_shm_clean
 
 ADVISOR_TOPIC = "advice"
+FOXGLOVE_URL = "ws://127.0.0.1:8765"  # the bridge's default host and port (hooksim_ros.nodes.foxglove_bridge)
 
 
 def demo_parameters(
@@ -141,8 +142,10 @@ def run_demo(
     output_rate_hz: float = 2.0,
     record: str | None = None,
     wall_limit_s: float | None = None,
+    foxglove: bool = False,
 ) -> int:
-    """Run the demo; returns 0 when the suite ran to the end cleanly and advice was received."""
+    """Run the demo; returns 0 when the suite ran to the end cleanly and advice was received.
+    ``foxglove``: also run the Foxglove bridge (a /clock subscriber too) on its default address."""
     import rclpy
     from hooksim_msgs.msg import CapabilityAdvice
     from rclpy.context import Context
@@ -160,7 +163,7 @@ def run_demo(
     # knows its origin however late this process sees the first /clock.
     clock_start_s = float(math.ceil(time.time()))
     recorder, record_note = _recorder_command(record)
-    subscribers = 3 if recorder is None else 4
+    subscribers = 3 + (recorder is not None) + foxglove
     params.write_text(
         demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s, subscribers), encoding="utf-8"
     )
@@ -180,12 +183,14 @@ def run_demo(
         "starboard beam); capability table: the case study's (hooksim capability, 5 x 10,000 s per cell)"
     )
     print(f"  {record_note}")
+    if foxglove:
+        print(f"  live: Foxglove WebSocket server on {FOXGLOVE_URL} (Foxglove: Open connection)")
     print(f"  node parameters: {params}; ROS logs: {log_dir}")
     print("  sim time  advice   reason")
 
     lines: list[str] = []
     suite = Suite(
-        nodes=SUITE,
+        nodes=(*SUITE, "foxglove-bridge") if foxglove else SUITE,
         params_file=str(params),
         output=lines.append,  # node output is kept and shown only if something goes wrong
         extra_commands={"recorder": recorder} if recorder else {},

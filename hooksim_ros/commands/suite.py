@@ -9,7 +9,8 @@ import argparse
 
 from hooksim_core.cli import positive_float
 
-NODE_NAMES = ("simulator", "sea-state", "advisor", "scene")
+SUITE_NODES = ("simulator", "sea-state", "advisor", "scene")
+NODE_NAMES = (*SUITE_NODES, "foxglove-bridge")
 
 
 def cmd_node(args: argparse.Namespace) -> int:
@@ -36,16 +37,17 @@ def cmd_demo(args: argparse.Namespace) -> int:
         duration_s=args.duration,
         output_rate_hz=args.output_rate,
         record=args.record,
+        foxglove=args.foxglove,
     )
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     node = sub.add_parser(
         "node",
-        help="run one ROS 2 node of the suite (simulator, sea-state, advisor, scene)",
+        help="run one ROS 2 node of the suite (simulator, sea-state, advisor, scene, foxglove-bridge)",
         description="Run one node as its own process in any ROS 2 graph. ROS arguments follow as usual: "
         "--ros-args -p name:=value, --params-file FILE, -r old:=new, --log-level LEVEL. "
-        "Parameters: docs/ros.md.",
+        "Parameters: docs/ros.md. foxglove-bridge also takes --bind HOST and --port N (before --ros-args).",
     )
     node.add_argument("name", choices=NODE_NAMES, help="which node")
     node.add_argument("ros_args", nargs=argparse.REMAINDER, help="--ros-args ... (standard ROS 2 arguments)")
@@ -66,8 +68,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     up.add_argument(
         "--nodes",
-        default=",".join(NODE_NAMES),
-        help="comma-separated nodes to start (default: %(default)s)",
+        default=",".join(SUITE_NODES),
+        help=f"comma-separated nodes to start, of {', '.join(NODE_NAMES)} (default: %(default)s)",
     )
     up.add_argument(
         "--grace", type=positive_float, default=10.0, help="seconds a node gets to stop before SIGTERM"
@@ -101,5 +103,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--record",
         metavar="FILE.mcap",
         help="record every topic to an MCAP log (log time = the simulator's /clock)",
+    )
+    demo.add_argument(
+        "--foxglove",
+        action="store_true",
+        help="also run the Foxglove bridge (hooksim node foxglove-bridge) on ws://127.0.0.1:8765",
     )
     demo.set_defaults(handler=cmd_demo)
