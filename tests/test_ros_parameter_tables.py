@@ -102,3 +102,9 @@ def test_scene_parameters_are_documented() -> None:
     from hooksim_ros.nodes.scene import PARAMETERS
 
     check("scene", PARAMETERS)
+
+
+def test_foxglove_bridge_parameters_are_documented() -> None:
+    from hooksim_ros.nodes.foxglove_bridge import PARAMETERS
+
+    check("foxglove bridge", PARAMETERS)
