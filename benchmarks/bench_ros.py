@@ -3,12 +3,14 @@
 Reports
 -------
 1. CPU share of the simulator at 20 Hz in real time (time_scale 1): its process CPU time over wall time,
-   with a best-effort subscriber to every stream.  Target: < 5 % of a core.
+   with a best-effort subscriber to every stream, without and with /tf subscribed too (the simulator
+   publishes /tf only while someone subscribes).  Target: < 5 % of a core.
 2. The highest time_scale it sustains at 20 Hz output: first flat out (time_scale 10000, the achieved
    real-time factor is its throughput): without subscribers (it then skips the messages), with ship/pose
    taken by a Python subscriber (as the advisor does), and with a passive subscriber to every stream (DDS
    delivers everything; no Python callback competes); then confirmation runs with every stream subscribed
-   at 90 % of that and at 100x, with the overrun count (0 = sustained).  Target: >= 100x.
+   at 90 % of that, at 100x, and at 300x (the demo's highest time scale) without and with /tf, with the
+   overrun count (0 = sustained); and the demo's 400x at 2 Hz output, without and with /tf.  Target: >= 100x.
 3. The advisor's latency from a sea-state message to the advice: one process publishes an estimate and
    receives the advice it causes (two DDS hops plus the decision).  Target: < 20 ms.
 
@@ -70,21 +72,10 @@ class Probe:
         self.diagnostics: dict[str, dict[str, str]] = {}
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, SENSOR_SUB_QOS)
 
-    def subscribe_streams(self, only: tuple[str, ...] | None = None) -> None:
-        from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
-        from hooksim_msgs.msg import LoadState
-        from sensor_msgs.msg import Imu
-
+    def subscribe_streams(self, only: tuple[str, ...] | None = None, tf: bool = False) -> None:
         from hooksim_ros.common import SENSOR_SUB_QOS
 
-        for topic, kind in (
-            ("ship/pose", PoseStamped),
-            ("ship/twist", TwistStamped),
-            ("ship/imu", Imu),
-            ("load/state", LoadState),
-            ("load/position", PointStamped),
-            ("crane/moment", WrenchStamped),
-        ):
+        for topic, kind in stream_types(tf):
             if only is not None and topic not in only:
                 continue
             self.counts[topic] = 0
@@ -109,13 +100,31 @@ class Probe:
         self.node.destroy_node()
 
 
+def stream_types(tf: bool) -> list[tuple[str, type]]:
+    """(topic, message class) of the simulator's six streams, and /tf with ``tf``."""
+    from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
+    from hooksim_msgs.msg import LoadState
+    from sensor_msgs.msg import Imu
+    from tf2_msgs.msg import TFMessage
+
+    streams: list[tuple[str, type]] = [
+        ("ship/pose", PoseStamped),
+        ("ship/twist", TwistStamped),
+        ("ship/imu", Imu),
+        ("load/state", LoadState),
+        ("load/position", PointStamped),
+        ("crane/moment", WrenchStamped),
+    ]
+    return streams + [("/tf", TFMessage)] if tf else streams
+
+
 def simulator_values(probe: Probe) -> dict[str, str]:
     return probe.diagnostics.get("simulator", {})
 
 
-def bench_cpu_real_time(seconds: float) -> dict:
+def bench_cpu_real_time(seconds: float, tf: bool) -> dict:
     probe = Probe("bench_cpu")
-    probe.subscribe_streams()
+    probe.subscribe_streams(tf=tf)
     try:
         with node_process("hooksim_ros.nodes.simulator", "time_scale:=1.0", "output_rate_hz:=20.0") as sim:
             assert probe.spin(60, lambda: probe.counts["ship/pose"] > 40), "no ship/pose from the simulator"
@@ -136,16 +145,13 @@ def bench_cpu_real_time(seconds: float) -> dict:
 # sample into its reader caches, so the simulator pays the full cost of publishing all streams, while no
 # Python callback in a subscriber competes for the CPU.
 PASSIVE_SUBSCRIBER = """
-import time, rclpy
-from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
-from hooksim_msgs.msg import LoadState
-from sensor_msgs.msg import Imu
+import sys, time, rclpy
+sys.path.insert(0, sys.argv[2])
+from bench_ros import stream_types
 from hooksim_ros.common import SENSOR_SUB_QOS
 rclpy.init()
 node = rclpy.create_node("bench_passive_subscriber")
-for topic, kind in (("ship/pose", PoseStamped), ("ship/twist", TwistStamped), ("ship/imu", Imu),
-                    ("load/state", LoadState), ("load/position", PointStamped),
-                    ("crane/moment", WrenchStamped)):
+for topic, kind in stream_types(sys.argv[1] == "tf"):
     node.create_subscription(kind, topic, lambda m: None, SENSOR_SUB_QOS)
 try:
     while True:
@@ -159,24 +165,26 @@ finally:
 
 
 @contextlib.contextmanager
-def passive_subscriber(enabled: bool):
+def passive_subscriber(enabled: bool, tf: bool):
     if not enabled:
         yield None
         return
-    with child_process([sys.executable, "-c", PASSIVE_SUBSCRIBER]) as process:
+    here = os.path.dirname(os.path.abspath(__file__))  # for the child's import of stream_types
+    args = [sys.executable, "-c", PASSIVE_SUBSCRIBER, "tf" if tf else "streams", here]
+    with child_process(args) as process:
         yield process
 
 
-def run_at(time_scale: float, seconds: float, subscribers: str) -> dict:
+def run_at(time_scale: float, seconds: float, subscribers: str, output_rate_hz: float = 20.0) -> dict:
     """subscribers: "none" (the simulator then skips building the messages), "pose" (ship/pose taken in
-    this process, as the advisor does), "all" (a passive subscriber to every stream)."""
+    this process, as the advisor does), "all" (a passive subscriber to every stream), "all+tf" (and /tf)."""
     probe = Probe("bench_rtf")
     if subscribers == "pose":
         probe.subscribe_streams(only=("ship/pose",))
     try:
-        params = (f"time_scale:={time_scale}", "output_rate_hz:=20.0")
+        params = (f"time_scale:={time_scale}", f"output_rate_hz:={output_rate_hz}")
         with (
-            passive_subscriber(subscribers == "all"),
+            passive_subscriber(subscribers.startswith("all"), subscribers == "all+tf"),
             node_process("hooksim_ros.nodes.simulator", *params) as sim,
         ):
             assert probe.spin(60, lambda: "real_time_factor" in simulator_values(probe)), "no diagnostics"
@@ -191,6 +199,7 @@ def run_at(time_scale: float, seconds: float, subscribers: str) -> dict:
     sim_advance = float(last["sim_time_s"]) - float(first["sim_time_s"])
     return {
         "time_scale": time_scale,
+        "output_rate_hz": output_rate_hz,
         "achieved_real_time_factor": sim_advance / (t1 - t0),
         "overruns_during": int(last["overruns"]) - int(first["overruns"]),
         "cpu_fraction_of_a_core": (c1 - c0) / (t1 - t0),
@@ -262,13 +271,18 @@ def main() -> int:
     try:
         load = os.getloadavg()
         results = {"ros_domain": domain, "cpus": os.cpu_count(), "load_average_1min_at_start": load[0]}
-        results["real_time_20hz"] = bench_cpu_real_time(args.seconds)
+        results["real_time_20hz"] = bench_cpu_real_time(args.seconds, tf=False)
+        results["real_time_20hz_with_tf"] = bench_cpu_real_time(args.seconds, tf=True)
         results["flat_out_no_subscriber"] = run_at(10000.0, args.seconds / 2, "none")
         results["flat_out_pose_subscriber"] = run_at(10000.0, args.seconds / 2, "pose")
         results["flat_out_all_streams"] = run_at(10000.0, args.seconds / 2, "all")
         sustained = 0.9 * results["flat_out_all_streams"]["achieved_real_time_factor"]
         results["confirm_at_90_percent"] = run_at(round(sustained, -1), args.seconds, "all")
         results["confirm_at_100x"] = run_at(100.0, args.seconds, "all")
+        results["confirm_at_300x"] = run_at(300.0, args.seconds, "all")
+        results["confirm_at_300x_with_tf"] = run_at(300.0, args.seconds, "all+tf")
+        results["demo_400x_2hz"] = run_at(400.0, args.seconds, "all", output_rate_hz=2.0)
+        results["demo_400x_2hz_with_tf"] = run_at(400.0, args.seconds, "all+tf", output_rate_hz=2.0)
         results["advisor_latency"] = bench_advisor_latency(50)
         results["load_average_1min_at_end"] = os.getloadavg()[0]
     finally:
@@ -276,22 +290,27 @@ def main() -> int:
     if args.json:
         print(json.dumps(results, indent=1))
         return 0
-    rt = results["real_time_20hz"]
     print(f"ROS suite benchmark (domain {domain}, {results['cpus']} cpus, load {load[0]:.2f} at start)")
-    print(
-        f"  simulator, 20 Hz, real time: {100 * rt['cpu_fraction_of_a_core']:.1f} % of a core "
-        f"(target < 5 %); subscriber got {rt['received_pose_rate_hz']:.1f} Hz of ship/pose"
-    )
+    for key, label in (("real_time_20hz", "streams"), ("real_time_20hz_with_tf", "streams + /tf")):
+        rt = results[key]
+        print(
+            f"  simulator, 20 Hz, real time, {label}: {100 * rt['cpu_fraction_of_a_core']:.1f} % of a core "
+            f"(target < 5 %); subscriber got {rt['received_pose_rate_hz']:.1f} Hz of ship/pose"
+        )
     for key, label in (
         ("flat_out_no_subscriber", "flat out, no subscriber      "),
         ("flat_out_pose_subscriber", "flat out, ship/pose taken    "),
         ("flat_out_all_streams", "flat out, all streams subscr."),
         ("confirm_at_90_percent", "at 90 % of that, all streams "),
         ("confirm_at_100x", "at 100x, all streams         "),
+        ("confirm_at_300x", "at 300x, all streams         "),
+        ("confirm_at_300x_with_tf", "at 300x, all streams and /tf "),
+        ("demo_400x_2hz", "demo's 400x at 2 Hz, streams"),
+        ("demo_400x_2hz_with_tf", "demo's 400x at 2 Hz, and /tf"),
     ):
         r = results[key]
         print(
-            f"  simulator 20 Hz {label}: time_scale {r['time_scale']:g} -> achieved "
+            f"  simulator {r['output_rate_hz']:g} Hz {label}: time_scale {r['time_scale']:g} -> achieved "
             f"{r['achieved_real_time_factor']:.0f}x, {r['overruns_during']} overrun(s), "
             f"{100 * r['cpu_fraction_of_a_core']:.0f} % of a core"
         )
