@@ -16,7 +16,7 @@ Publishes (REP-103 axes, REP-105 frame names; QoS and rates in the README's topi
   z torsion);
 - ``sea_state/true`` hooksim_msgs/SeaState and ``lift/config`` hooksim_msgs/LiftConfig, latched, on change;
 - ``/tf`` tf2_msgs/TFMessage: world -> base_link (the pose) and crane_tip -> load, with every sample;
-  ``/tf_static``: base_link -> crane_foundation and base_link -> crane_tip, latched, on a lift change;
+  ``/tf_static``: base_link -> crane_foundation and -> crane_tip, latched, at start and on a lift change;
 - ``/clock`` (time_scale != 1) and ``/diagnostics`` (1 Hz wall: real-time factor, overruns, divergences).
 
 Sea state, heading and lift may change at run time (``ros2 param set`` or any parameter client): values are
