@@ -119,6 +119,20 @@ def header_stamp_ns(data: bytes) -> int | None:
     return stamp or None
 
 
+def take_waiting(subscription: Any, raw: bool, limit: int = DRAIN_LIMIT) -> list[tuple[Any, Any]]:
+    """Take up to ``limit`` messages already waiting on an rclpy subscription, without the executor:
+    (message, or its CDR bytes with ``raw``; the MessageInfo dict) each. One executor wake-up costs about
+    150 us, so a node that takes everything waiting when it is woken keeps up with many more messages."""
+    taken: list[tuple[Any, Any]] = []
+    with subscription.handle:
+        for _ in range(limit):
+            item = subscription.handle.take_message(subscription.msg_type, raw)
+            if item is None:
+                break
+            taken.append(item)
+    return taken
+
+
 def normalize_topic(name: str) -> str:
     name = name.strip()
     return name if name.startswith("/") else "/" + name
@@ -251,13 +265,8 @@ class RecorderNode(Node):
         """Take every message waiting on any recorded topic (see the module docstring): one executor
         wake-up then writes all that has arrived, whichever subscription woke it."""
         for subscription, channel_id, stamped, is_clock in self._sources:
-            with subscription.handle:
-                take, msg_type = subscription.handle.take_message, subscription.msg_type
-                for _ in range(DRAIN_LIMIT):
-                    taken = take(msg_type, True)
-                    if taken is None:
-                        break
-                    self._store(channel_id, taken[0], taken[1], stamped, is_clock)
+            for data, info in take_waiting(subscription, raw=True):
+                self._store(channel_id, data, info, stamped, is_clock)
 
     # -- time ---------------------------------------------------------------------------------------------
 
@@ -279,12 +288,8 @@ class RecorderNode(Node):
         subscription = self._clock_sub
         if subscription is None or self._mode == "wall":
             return
-        with subscription.handle:
-            for _ in range(DRAIN_LIMIT):
-                taken = subscription.handle.take_message(subscription.msg_type, False)
-                if taken is None:
-                    break
-                self._on_clock(taken[0], taken[1])
+        for msg, info in take_waiting(subscription, raw=False):
+            self._on_clock(msg, info)
 
     def _sim_time_ns(self, received_ns: int) -> int | None:
         """The /clock value [ns] at middleware receive time ``received_ns``: of the last /clock received

@@ -27,7 +27,7 @@ from __future__ import annotations
 import re
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -41,7 +41,7 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from rosgraph_msgs.msg import Clock
 
 from hooksim_core.errors import HooksimError, InputError
-from hooksim_ros.bag.recorder import CLOCK_TOPIC, subscription_qos
+from hooksim_ros.bag.recorder import CLOCK_TOPIC, subscription_qos, take_waiting
 from hooksim_ros.bag.schema import MessageTypeError, import_message_class, ros2msg_definition
 from hooksim_ros.common import ParameterSpec, declare_all, run_node
 
@@ -166,9 +166,11 @@ class FoxgloveBridge(Node):
         self.channels: dict[
             str, tuple[str, foxglove.Channel, Any]
         ] = {}  # topic -> (type, channel, subscription)
+        self.forwarders: dict[
+            str, tuple[Any, Callable[[bytes], None]]
+        ] = {}  # topic -> (subscription, forward)
         self.skipped: set[tuple[str, str]] = set()
         self.clock_ns: int | None = None  # the latest /clock value while /clock has a publisher
-        self.forwarded = 0
         self.create_subscription(
             Clock,
             CLOCK_TOPIC,
@@ -225,15 +227,27 @@ class FoxgloveBridge(Node):
         def forward(data: bytes) -> None:
             log_time = self.clock_ns if self.clock_ns is not None else time.time_ns()
             channel.log(data, log_time=log_time)
-            self.forwarded += 1
             if latched:
                 self.latched[topic.name] = (data, log_time)
 
-        subscription = self.create_subscription(msg_class, topic.name, forward, qos, raw=True)
+        def on_message(data: bytes) -> None:
+            forward(data)
+            self._forward_waiting()
+
+        subscription = self.create_subscription(msg_class, topic.name, on_message, qos, raw=True)
         self.channels[topic.name] = (topic.type_name, channel, subscription)
+        self.forwarders[topic.name] = (subscription, forward)
         self.get_logger().info(f"bridging {topic.name} [{topic.type_name}]")
 
+    def _forward_waiting(self) -> None:
+        """Forward what is already waiting on every topic (a sample's messages come together): one executor
+        wake-up for all of them instead of one each (the recorder does the same)."""
+        for subscription, forward in list(self.forwarders.values()):
+            for data, _ in take_waiting(subscription, raw=True):
+                forward(data)
+
     def _remove(self, name: str) -> None:
+        del self.forwarders[name]
         _, channel, subscription = self.channels.pop(name)
         self.destroy_subscription(subscription)
         self.latched.pop(name, None)
