@@ -58,3 +58,35 @@ def test_sea_state_source_from_the_scenario_and_from_the_true_sea_state() -> Non
         assert msg.peak_period_s == pytest.approx(9.0)
         age = time.time() - (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
         assert age > 0.9  # stamped at the measurement, published a second later
+
+
+def test_a_clock_that_jumps_over_several_periods_gets_an_estimate_for_each() -> None:
+    """With use_sim_time, /clock jumps by 5 periods at once (a coarse /clock on a busy machine): the source
+    measures every period it passed, each stamped at its own time, not only the last."""
+    from rclpy.qos import QoSProfile
+    from rosgraph_msgs.msg import Clock
+
+    _, _, SeaState, _ = messages()
+    _, sensor, _ = qos()
+    stamps: list[float] = []
+    with ros_node("sea_state_clock_test") as ros:
+        ros.node.create_subscription(
+            SeaState,
+            "sea_state/estimate",
+            lambda m: stamps.append(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec),
+            sensor,
+        )
+        clock = ros.node.create_publisher(Clock, "/clock", QoSProfile(depth=10))
+
+        def tick(t_s: float) -> None:
+            msg = Clock()
+            msg.clock.sec = int(t_s)
+            clock.publish(msg)
+
+        args = ["-p", "use_sim_time:=true", "-p", "period_s:=60.0"]
+        with node_child(SEA_STATE, args) as child:
+            child.wait_for_line(r"sea-state estimates from", 20)
+            assert ros.spin_until(lambda: (tick(1000.0), bool(stamps))[1], 20), child.describe()
+            tick(1300.0)
+            assert ros.spin_until(lambda: (tick(1300.0), len(stamps) >= 6)[1], 10), child.describe()
+    assert stamps[:6] == pytest.approx([1000.0, 1060.0, 1120.0, 1180.0, 1240.0, 1300.0])

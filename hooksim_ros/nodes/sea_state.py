@@ -46,6 +46,7 @@ from hooksim_ros.common import (
 from hooksim_ros.conversions import earth_sea_state, sea_state_msg
 
 POLL_PERIOD_S = 0.02  # wall clock: checks whether an estimate is due (cheap; works at any time_scale)
+MAX_CATCH_UP = 10  # periods measured after the clock jumped over several; older ones are skipped
 RADAR_PARAMETERS = {
     # parameter name -> (RadarModel field, factor to the field's unit)
     "hs_noise_fraction": ("hs_noise_fraction", 1.0),
@@ -161,10 +162,16 @@ class SeaStateSource(Node):
         if self.started_at_s is None or self.next_due_s is None:  # both None until the first poll
             self.started_at_s = self.next_due_s = now
         if now >= self.next_due_s:
-            # Skip estimates that were missed (the clock jumped); the next is one period after this one.
+            # Every period the clock has passed is measured at its own time, also when the clock jumped over
+            # several (a coarse /clock, a busy machine); after a jump of more than MAX_CATCH_UP periods the
+            # older ones are skipped and the next is due one period after now.
             periods = math.floor((now - self.next_due_s) / self.period_s) + 1
-            self.next_due_s += periods * self.period_s
-            self._measure(now, now - self.started_at_s + self.scenario_start_s)
+            if periods > MAX_CATCH_UP:
+                self.next_due_s += (periods - MAX_CATCH_UP) * self.period_s
+            while now >= self.next_due_s:
+                due = self.next_due_s
+                self.next_due_s += self.period_s
+                self._measure(due, due - self.started_at_s + self.scenario_start_s)
         for stamp, value in self.delay.pop_due(now):
             self.publisher.publish(sea_state_msg(value, stamp, self.frame_id, self._source_name()))
             self.published += 1
