@@ -54,7 +54,7 @@ test: setup
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
 # Set up, then run the demo.
-demo: setup
+demo: setup $(STAMPS)/numba-warm
 	$(VENV)/bin/hooksim demo
 
 # Set up, then run every benchmark, one after another (each prints ratios measured in its own run).
@@ -133,6 +133,14 @@ $(STAMPS)/interfaces: $(MSG_PKGS:%=$(STAMPS)/interfaces-%)
 CORE_SOURCES := $(shell find hooksim_core -name '*.py' 2>/dev/null)
 $(STAMPS)/numba-cache: $(STAMPS)/venv $(CORE_SOURCES)
 	@find hooksim_core -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+	@touch $@
+
+# Step 'numba-warm' (make demo only): compile the live simulation's kernels before the demo's nodes start,
+# which would otherwise compile them inside the running suite (about 90 s on two cores after a change).
+$(STAMPS)/numba-warm: $(STAMPS)/numba-cache
+	@echo "hooksim setup: numba-warm (compiling the live simulation's kernels) ..."
+	@mkdir -p $(LOGS) && $(VENV)/bin/python tools/warm_numba_cache.py > $(LOGS)/numba-warm.log 2>&1 || \
+		{ tail -n 20 $(LOGS)/numba-warm.log; exit 1; }
 	@touch $@
 
 # Step 'foxglove-npm': the npm libraries the Foxglove app reads MCAP files with, for the tests

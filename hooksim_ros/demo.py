@@ -25,6 +25,9 @@ from pathlib import Path
 from hooksim_ros.launcher import SUITE, Suite, exit_code, fastdds_shm_clean
 
 ADVISOR_TOPIC = "advice"
+# Wall time the suite may take to start its clock: a first run after a change of the core compiles the
+# numba kernels inside the simulator (a minute or two on two cores, beside the other nodes starting).
+STARTUP_LIMIT_S = 300.0
 FOXGLOVE_URL = "ws://127.0.0.1:8765"  # the bridge's default host and port (hooksim_ros.nodes.foxglove_bridge)
 
 
@@ -145,6 +148,8 @@ def run_demo(
     foxglove: bool = False,
 ) -> int:
     """Run the demo; returns 0 when the suite ran to the end cleanly and advice was received.
+    ``wall_limit_s``: the wall time the run may take once the simulated clock runs (default three times
+    its nominal time plus a minute; the start-up before it has STARTUP_LIMIT_S).
     ``foxglove``: also run the Foxglove bridge (a /clock subscriber too) on its default address."""
     import rclpy
     from hooksim_msgs.msg import CapabilityAdvice
@@ -212,7 +217,12 @@ def run_demo(
     advice = node.create_subscription(CapabilityAdvice, ADVISOR_TOPIC, on_advice, LATCHED_QOS)
     clock = None  # subscribed once the advisor is matched: the simulator holds its clock until then
 
+    clock_started_s: float | None = None  # time.monotonic() of the first /clock
+
     def on_clock(msg: Clock) -> None:
+        nonlocal clock_started_s
+        if clock_started_s is None:
+            clock_started_s = time.monotonic()
         timeline.on_clock(stamp_to_s(msg.clock))
 
     def watch_clock() -> None:
@@ -237,7 +247,10 @@ def run_demo(
             why = suite.wait(timeout_s=0.0)
             if why != "timeout":
                 break
-            if time.monotonic() - start > wall_limit_s:
+            if clock_started_s is None and time.monotonic() - start > STARTUP_LIMIT_S:
+                why = "startup-limit"
+                break
+            if clock_started_s is not None and time.monotonic() - clock_started_s > wall_limit_s:
                 why = "wall-limit"
                 break
         # Take in the last advice before the advisor stops.
@@ -264,8 +277,10 @@ def run_demo(
     problems = []
     if why == "stop":
         problems.append("interrupted")
+    elif why == "startup-limit":
+        problems.append(f"the simulated clock did not start within {STARTUP_LIMIT_S:.0f} s")
     elif why == "wall-limit":
-        problems.append(f"the suite did not finish within {wall_limit_s:.0f} s")
+        problems.append(f"the suite did not finish within {wall_limit_s:.0f} s of its clock starting")
     elif why != "exit:simulator":
         problems.append(f"{why[5:]} exited before the simulator finished")
     if exit_code(codes) != 0:
