@@ -154,7 +154,9 @@ def check_all_readers_agree(path: Path, expected: dict[str, tuple[Any, Any]] | N
 
     foxglove = foxglove_read(path)
     ours = first_and_last(path)
-    assert set(foxglove) == set(ours)
+    assert set(ours) <= set(foxglove)
+    for topic in set(foxglove) - set(ours):  # a channel without messages (e.g. /parameter_events)
+        check_foxglove_report(foxglove[topic], 0)
     with AnyReader([path]) as reader:
         types = {c.topic: c.msgtype for c in reader.connections}
         for topic, (schema, first, last, count) in ours.items():
