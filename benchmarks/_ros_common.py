@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
+import subprocess
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -38,3 +41,18 @@ def cpu_seconds(pid: int) -> float:
     """utime + stime of a process [s] (/proc/<pid>/stat)."""
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@contextlib.contextmanager
+def child_process(args: list[str], **popen_kwargs) -> Iterator[subprocess.Popen]:
+    """A child process, stopped with SIGINT (killed after 10 s) on exit."""
+    process = subprocess.Popen(args, stdin=subprocess.DEVNULL, **popen_kwargs)
+    try:
+        yield process
+    finally:
+        process.send_signal(2)
+        try:
+            process.wait(10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()

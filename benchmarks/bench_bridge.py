@@ -33,9 +33,8 @@ import sys
 import threading
 import time
 from collections import Counter
-from collections.abc import Iterator
 
-from _ros_common import cpu_seconds, isolate_ros
+from _ros_common import child_process, cpu_seconds, isolate_ros
 
 SUBPROTOCOLS = ["foxglove.sdk.v1", "foxglove.websocket.v1"]
 SUITE = (
@@ -45,21 +44,10 @@ SUITE = (
 )
 
 
-@contextlib.contextmanager
-def node_process(module: str, params: list[str]) -> Iterator[subprocess.Popen]:
+def node_process(module: str, params: list[str]) -> contextlib.AbstractContextManager[subprocess.Popen]:
+    """The node ``module`` with these ``-p`` parameters, its output dropped."""
     args = [sys.executable, "-m", module, "--ros-args"] + [a for p in params for a in ("-p", p)]
-    process = subprocess.Popen(
-        args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    try:
-        yield process
-    finally:
-        process.send_signal(2)
-        try:
-            process.wait(10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+    return child_process(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
 def free_port() -> int:

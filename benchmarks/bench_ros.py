@@ -31,22 +31,7 @@ import subprocess
 import sys
 import time
 
-from _ros_common import cpu_seconds, isolate_ros
-
-
-@contextlib.contextmanager
-def child_process(args: list[str], **popen_kwargs):
-    """A child process, stopped with SIGINT (killed after 10 s) on exit."""
-    process = subprocess.Popen(args, stdin=subprocess.DEVNULL, **popen_kwargs)
-    try:
-        yield process
-    finally:
-        process.send_signal(2)
-        try:
-            process.wait(10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+from _ros_common import child_process, cpu_seconds, isolate_ros
 
 
 def node_process(module: str, *params: str):
