@@ -36,11 +36,11 @@ def demo_parameters(
     duration_s: float,
     output_rate_hz: float,
     clock_start_s: float,
-    clock_subscribers: int = 3,
+    clock_subscribers: int = 4,
 ) -> str:
     """The parameter YAML of the demo: one section per node.  The simulator holds its clock until
-    ``clock_subscribers`` subscribe to /clock: the sea-state source, the advisor, the demo's monitor (once
-    it hears the advisor) and the recorder when there is one."""
+    ``clock_subscribers`` subscribe to /clock: the sea-state source, the advisor, the scene, the demo's
+    monitor (once it hears the advisor), and the recorder and the Foxglove bridge when they run."""
     return f"""\
 # hooksim demo parameters (written by hooksim_ros/demo.py)
 simulator:
@@ -168,7 +168,7 @@ def run_demo(
     # knows its origin however late this process sees the first /clock.
     clock_start_s = float(math.ceil(time.time()))
     recorder, record_note = _recorder_command(record)
-    subscribers = 3 + (recorder is not None) + foxglove
+    subscribers = 4 + (recorder is not None) + foxglove  # every node with use_sim_time, and this monitor
     params.write_text(
         demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s, subscribers), encoding="utf-8"
     )
