@@ -24,9 +24,10 @@ from hooksim_ros.demo import demo_parameters
 BAG = REPO_ROOT / "bags" / "demo.mcap"
 INPUTS = ("/sea_state/estimate", "/ship/pose", "/lift/config")
 PLAYER = "import sys\nfrom hooksim_ros.commands.bag import main\nsys.exit(main(sys.argv[1:]))\n"
-# The demo's own speed: its stale_after_s (600 s) is then 1.5 s of wall time, the margin the demo gives a
-# busy machine (at 800x a loaded machine made estimates stale before they were answered).
-RATE = 400.0
+# Half the demo's speed: the demo's stale_after_s (600 s) is then 3 s of wall time (at 800x a loaded machine
+# made estimates stale before they were answered; at 400x a cold CI machine's advisor once lost an answer of
+# the bag with /tf and the scene, 109 of 110).
+RATE = 200.0
 
 
 def _key(advice: Any) -> tuple[float | None, float | None]:
