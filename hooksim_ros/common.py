@@ -149,6 +149,16 @@ class ParameterSpec:
     constraints: str = ""
 
 
+# The tf frames a node names, as parameters (REP-105 names by default; docs/ros.md "tf frames").
+FRAME_PARAMETERS = (
+    ParameterSpec("world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True),
+    ParameterSpec("ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True),
+    ParameterSpec("crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True),
+    ParameterSpec("tip_frame", TIP_FRAME, "frame at the crane tip", read_only=True),
+    ParameterSpec("load_frame", LOAD_FRAME, "frame at the load", read_only=True),
+)
+
+
 def vessel_parameters() -> tuple[ParameterSpec, ...]:
     """The parameters that choose the vessel, the lift and how the ship's response and model are made,
     the same in the simulator and the advisor (its computed tables) as the CLI's options of the same names

@@ -24,16 +24,13 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from hooksim_core.case_study import load_descriptions
 from hooksim_core.hydro.hydrostatics import floating_condition
-from hooksim_core.io.offsets import load_hull
 from hooksim_core.model.description import LiftConfig
 from hooksim_core.onboard.advisor import STATUS_NAMES
 from hooksim_core.onboard.scene import hull_triangles, load_side_m, wave_arrow_m
 from hooksim_ros.common import (
+    FRAME_PARAMETERS,
     LATCHED_QOS,
-    LOAD_FRAME,
     SENSOR_SUB_QOS,
-    SHIP_FRAME,
-    WORLD_FRAME,
     ParameterSpec,
     declare_all,
     run_node,
@@ -53,9 +50,7 @@ PARAMETERS = (
     ParameterSpec(
         "load_density_kg_m3", 1000.0, "density of the load's cube [kg/m^3]", 10.0, 20000.0, read_only=True
     ),
-    ParameterSpec("world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True),
-    ParameterSpec("ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True),
-    ParameterSpec("load_frame", LOAD_FRAME, "frame at the load", read_only=True),
+    *(spec for spec in FRAME_PARAMETERS if spec.name in ("world_frame", "ship_frame", "load_frame")),
 )
 
 
@@ -82,10 +77,10 @@ class Scene(Node):
 
         self.pub_hull = self.create_publisher(MarkerArray, "scene/hull", LATCHED_QOS)
         self.pub_markers = self.create_publisher(MarkerArray, "scene/markers", LATCHED_QOS)
-        if vessel.hull_file is None:
+        hull = data.hull()
+        if hull is None:
             self.get_logger().warning(f"{vessel.name}: the vessel file names no hull: no scene/hull")
         else:
-            hull = load_hull(vessel.hull_file)
             floating = floating_condition(hull, vessel)
             triangles = hull_triangles(hull, floating.lcg_m, vessel.kg_m)
             stamp = self.get_clock().now().to_msg()

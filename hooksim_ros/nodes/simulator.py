@@ -63,16 +63,12 @@ from hooksim_core.waves.sea_state import (
     EarthSeaState,
 )
 from hooksim_ros.common import (
-    CRANE_FRAME,
     ERROR,
+    FRAME_PARAMETERS,
     LATCHED_QOS,
-    LOAD_FRAME,
     OK,
-    SHIP_FRAME,
     STREAM_QOS,
-    TIP_FRAME,
     WARN,
-    WORLD_FRAME,
     ParameterSpec,
     accepted,
     declare_all,
@@ -175,11 +171,7 @@ def parameter_table(lift: Lift) -> tuple[ParameterSpec, ...]:
             89.0,
             read_only=True,
         ),
-        spec("world_frame", WORLD_FRAME, "earth-fixed ENU frame", read_only=True),
-        spec("ship_frame", SHIP_FRAME, "ship frame at the CG", read_only=True),
-        spec("crane_frame", CRANE_FRAME, "frame at the crane foundation", read_only=True),
-        spec("tip_frame", TIP_FRAME, "frame at the crane tip", read_only=True),
-        spec("load_frame", LOAD_FRAME, "frame at the load", read_only=True),
+        *FRAME_PARAMETERS,
     )
 
 
