@@ -252,47 +252,6 @@ def check_run_size(
     raise InputError(text + "at most " + (f"{offers[0]} (or {offers[1]})" if len(offers) == 2 else offers[0]))
 
 
-SUMMARY_BYTES_PER_SEED = 2048  # hooksim simulate's per-seed results (a dict of a dozen numbers)
-
-
-def check_simulate(args: argparse.Namespace) -> None:
-    """:func:`check_run_size` of ``hooksim simulate`` (``analyses.studies.run_seaway``)."""
-    from hooksim_core.analyses.studies import run_seaway_cost
-    from hooksim_core.progress import RunCost
-
-    record = bool(args.out or args.plot)
-
-    def cost(seeds: int, duration_s: float) -> RunCost:
-        run = run_seaway_cost(seeds, duration_s, args.dt, record, args.warmup_s)
-        return RunCost(run.memory_bytes + seeds * SUMMARY_BYTES_PER_SEED, run.seconds)
-
-    check_run_size(cost, args.seeds, args.duration)
-
-
-def check_capability(args: argparse.Namespace) -> None:
-    """:func:`check_run_size` of ``hooksim capability`` (``analyses.studies.capability``)."""
-    from hooksim_core.analyses.studies import capability_cost
-
-    n_cells = len(args.tp) * len(args.headings_deg)
-    check_run_size(
-        lambda seeds, duration_s: capability_cost(n_cells, seeds, duration_s, args.dt, args.warmup_s),
-        args.seeds,
-        args.duration,
-    )
-
-
-def check_daf(args: argparse.Namespace) -> None:
-    """:func:`check_run_size` of ``hooksim daf`` (``analyses.studies.daf_curve`` per period)."""
-    from hooksim_core.analyses.studies import daf_cost
-
-    n_periods, n_hs = len(args.tp), len(args.hs)
-    check_run_size(
-        lambda seeds, duration_s: daf_cost(n_periods, n_hs, seeds, duration_s, args.dt, args.warmup_s),
-        args.seeds,
-        args.duration,
-    )
-
-
 def add_description_args(parser: argparse.ArgumentParser) -> None:
     """--vessel and --lift, shared by every command that simulates."""
     parser.add_argument(
