@@ -284,7 +284,8 @@ OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.E
 
 def run_node(make_node: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """``rclpy.init``, create the node, spin until Ctrl-C / SIGTERM / shutdown (or the node's ``finished``
-    future completes, e.g. the simulator's duration), then tear down cleanly.  Returns the exit code:
+    future completes, e.g. the simulator's duration; a node with a ``spin()`` method runs that instead of
+    ``rclpy.spin``), then tear down cleanly.  Returns the exit code:
     0, or 2 when the node could not start (a bad parameter: the message says which)."""
     rclpy.init(args=list(args) if args is not None else sys.argv)
     node = None
@@ -295,14 +296,21 @@ def run_node(make_node: Callable[[], Node], args: Sequence[str] | None = None) -
         except (HooksimError, InvalidParameterValueException) as exc:
             print(f"hooksim: error: {exc}", file=sys.stderr)
             return 2
-        finished = getattr(node, "finished", None)
+        finished, spin = getattr(node, "finished", None), getattr(node, "spin", None)
         if finished is not None:
             rclpy.spin_until_future_complete(node, finished)
             code = int(finished.result() or 0) if finished.done() else 0
+        elif spin is not None:
+            spin()  # a loop of its own (hooksim_ros.draining)
         else:
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # Ctrl-C / SIGTERM shut the context down while the executor held a ready subscription: its
+        # take then fails inside rclpy.  A shutdown is what was asked for; anything else is a real fault.
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             close = getattr(node, "close", None)
