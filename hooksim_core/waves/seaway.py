@@ -44,16 +44,15 @@ from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
-from scipy import signal
 
 from hooksim_core.errors import InputError
 from hooksim_core.model.description import GRAVITY_M_S2
 from hooksim_core.waves.spectra import (
     SpectrumTable,
     _check_gamma,
-    _shape,
     jonswap_gamma_dnv,
     jonswap_normalisation,
+    jonswap_shape,
     jonswap_spectrum,
     tp_from_significant_period,
 )
@@ -272,7 +271,7 @@ class SeaState:
 def _dimensionless_cdf(gamma: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """nu = omega / omega_p and F(nu) = m0(< nu) / m0 of the normalised JONSWAP spectrum."""
     nu = np.geomspace(0.3, 200.0, 40001)
-    s = jonswap_normalisation(gamma) * _shape(nu, gamma)
+    s = jonswap_normalisation(gamma) * jonswap_shape(nu, gamma)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(nu))])
     return nu, cum * 16.0  # exact total 1/16; the part above nu = 200 is 1e-9
 
@@ -723,6 +722,8 @@ def realised_spectrum(
     """
     x = np.asarray(elevation_m, dtype=np.float64)
     nper = min(int(round(segment_s / sample_dt_s)), x.shape[-1])
+    from scipy import signal  # here: importing scipy.signal costs every command ~2 s at start-up
+
     f, p = signal.welch(x, fs=1.0 / sample_dt_s, window="hann", nperseg=nper, axis=-1)
     return 2.0 * math.pi * f, p / (2.0 * math.pi)
 

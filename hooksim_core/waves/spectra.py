@@ -91,7 +91,7 @@ def _check_gamma(gamma: float) -> float:
     return gamma
 
 
-def _shape(nu: npt.NDArray[np.float64], gamma: float) -> npt.NDArray[np.float64]:
+def jonswap_shape(nu: npt.NDArray[np.float64], gamma: float) -> npt.NDArray[np.float64]:
     """Un-normalised dimensionless JONSWAP shape s(nu), nu = omega / omega_p (PM for gamma = 1)."""
     s = np.zeros_like(nu)
     pos = nu > 0.0
@@ -105,7 +105,7 @@ def _shape(nu: npt.NDArray[np.float64], gamma: float) -> npt.NDArray[np.float64]
 
 def _dimensionless_moment_raw(n: int, gamma: float) -> float:
     def f(v: float) -> float:
-        return v**n * float(_shape(np.array([v]), gamma)[0])
+        return v**n * float(jonswap_shape(np.array([v]), gamma)[0])
 
     # split at the peak (kink of sigma) and around it; the tail decays like nu^(n-5)
     parts = [(0.05, 0.8), (0.8, 1.0), (1.0, 1.3), (1.3, 4.0), (4.0, np.inf)]
@@ -181,7 +181,7 @@ def jonswap_spectrum(
     tp = _check_positive("tp", tp, "s")
     g = _resolve_gamma(gamma, hs, tp)
     wp = 2.0 * math.pi / tp
-    return hs**2 / wp * jonswap_normalisation(g) * _shape(w / wp, g)
+    return hs**2 / wp * jonswap_normalisation(g) * jonswap_shape(w / wp, g)
 
 
 def pierson_moskowitz_spectrum(omega: npt.ArrayLike, hs: float, tp: float) -> npt.NDArray[np.float64]:
