@@ -430,19 +430,23 @@ def _evaluate(
 
 
 def input_transfer(
-    response: LinearResponse, omega_rad_s: npt.NDArray[np.float64], mu_rad: float, length_m: float
+    response: LinearResponse,
+    omega_rad_s: npt.ArrayLike,
+    mu_rad: npt.ArrayLike,
+    length_m: float,
 ) -> npt.NDArray[np.complex128]:
-    """Complex amplitude of every integrator input channel per unit wave amplitude, (N_INPUTS, n_w).
+    """Complex amplitude of every integrator input channel per unit wave amplitude, (N_INPUTS,) + the
+    broadcast shape of ``omega_rad_s`` [rad/s] and the encounter angles ``mu_rad`` [rad].
 
     The synthesis's coefficients (:func:`signal_coefficients`) of unit components: positions from the
     linear response, rates times -i w, accelerations times -w^2 (e^{-i w t}), the exciting roll moment;
     the equivalent-wave channels zero (the linear RAO uses the calm-water lever).  ``length_m``: the ship
     length [m] (the equivalent wave's, whose coefficients are not used here)."""
-    w = np.asarray(omega_rad_s, dtype=float)
-    unit = WaveComponents(w, np.full_like(w, mu_rad), np.ones_like(w), np.zeros_like(w))
-    out = np.zeros((N_INPUTS, len(w)), dtype=complex)
+    w, mu = np.broadcast_arrays(np.asarray(omega_rad_s, dtype=float), np.asarray(mu_rad, dtype=float))
+    unit = WaveComponents(w.ravel(), mu.ravel(), np.ones(w.size), np.zeros(w.size))
+    out = np.zeros((N_INPUTS, w.size), dtype=complex)
     out[list(DIRECT_CHANNELS)] = signal_coefficients(response, unit, length_m)[:N_DIRECT]
-    return out
+    return out.reshape((N_INPUTS,) + w.shape)
 
 
 @dataclass(frozen=True)

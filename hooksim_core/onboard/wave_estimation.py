@@ -1,0 +1,786 @@
+"""The ship as a wave buoy: the directional sea state from the ship's own motions (docs/wave-estimation.md).
+
+From a window of MRU records (:class:`~hooksim_core.onboard.motion_records.MotionRecord`: heave, roll and
+pitch at the CG, and the yaw for the mean heading; the ship at zero speed, so no Doppler shift):
+
+1. **Checks** (:func:`check_record`): too short, gaps, repeated or backward stamps, NaN, a yaw turn in the
+   window, a channel stuck or clipped, calm water.  A record that fails gets no numbers, only the reason.
+2. **Measured cross-spectra**: the channels resampled to ``sample_rate_hz`` (linear interpolation after an
+   anti-alias FIR), then Welch's method: ``segment_s`` segments with ``overlap``, a Hann window, a linear
+   trend removed per segment.  C_ij(w) = <conj(X_i) X_j> scaled to a one-sided density per rad/s, which with
+   the e^{-i w t} convention of the transfer functions is what H_i H_j^* S(w) predicts.
+3. **Theoretical cross-spectra** from the vessel's transfer functions at the current lift
+   (:class:`MotionTransfer`): heave and pitch from the linear response (the BEM database), roll from the
+   coupled ship-and-load system (:mod:`hooksim_core.model.frequency_domain`), with the quadratic roll damping
+   linearised at the roll rate measured in the window.  For a JONSWAP x cos-2s sea:
+   S_ij(w) = S(w) sum_mu H_i(w, mu) H_j^*(w, mu) D(mu - mu_mean) d_mu, smoothed by the Welch window's own
+   spectral kernel so that a narrow roll resonance is compared like with like.
+4. **Fit**: the five parameters (Hs, Tp, mean direction, spreading s, gamma) that maximise the Whittle
+   likelihood of the measured cross-spectral matrices (complex Wishart with the Welch estimate's degrees of
+   freedom) over the informative band, with each channel's sensor noise and a relative model-error floor
+   on the diagonal.  The phases of the cross-spectra (heave-pitch: from ahead or astern; heave-roll: from
+   port or starboard) resolve the 180 deg and port/starboard ambiguities; several starts around the compass
+   keep the fit out of the mirror minima.
+5. **Uncertainty**: from the curvature of the negative log-likelihood at the optimum (the inverse Hessian),
+   inflated by ``uncertainty_inflation`` for what the curvature does not know (the nonlinear roll, the
+   spectrum not being exactly JONSWAP).  **Quality**: the misfit (mean deviance per bin and channel) against
+   ``max_misfit``.
+
+The informative band is chosen from the transfer functions: from ``lowest_omega_rad_s`` to the highest
+frequency at which some channel still responds to ``informative_fraction`` of the wave (heave per unit
+amplitude, roll and pitch per unit wave slope).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import numpy.typing as npt
+from numba import njit
+from scipy import optimize, signal
+
+from hooksim_core.analyses.studies import input_transfer
+from hooksim_core.errors import InputError
+from hooksim_core.model.description import GRAVITY_M_S2
+from hooksim_core.model.dynamics import CoupledModel
+from hooksim_core.model.frequency_domain import coupled_response, linearise
+from hooksim_core.onboard.motion_records import MotionRecord, SensorNoise
+from hooksim_core.waves.headings import wrap_pi
+from hooksim_core.waves.linear_response import RESPONSE_CHANNELS, LinearResponse
+from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.spectra import (
+    GAMMA_RANGE,
+    JONSWAP_SIGMA_ABOVE_PEAK,
+    JONSWAP_SIGMA_BELOW_PEAK,
+    jonswap_normalisation,
+)
+
+Floats = npt.NDArray[np.float64]
+CHANNELS = ("heave_m", "roll_rad", "pitch_rad")
+N_CHANNELS = len(CHANNELS)
+_HEAVE, _PITCH = RESPONSE_CHANNELS.index("heave_m"), RESPONSE_CHANNELS.index("pitch_rad")
+
+# Quality of an estimate: OK, or why it is flagged (with numbers) or refused (without).
+OK = "ok"
+TOO_SHORT = "too_short"  # refused: the window is shorter than min_duration_s
+GAPS = "gaps"  # refused: no stretch of min_duration_s without a gap longer than max_gap_s
+STAMPS = "stamps"  # refused: more than max_dropped_fraction of the stamps repeat or go backwards
+MISSING = "missing"  # refused: a channel has no finite samples or does not move at all
+SATURATED = "saturated"  # refused: a channel sits at its extreme for many samples (clipped)
+YAW_TURN = "yaw_turn"  # refused: the ship turned in the window
+TOO_CALM = "too_calm"  # refused: the motions are within the sensor noise
+MISFIT = "misfit"  # flagged: the fitted sea does not explain the measured spectra
+QUALITIES = (OK, TOO_SHORT, GAPS, STAMPS, MISSING, SATURATED, YAW_TURN, TOO_CALM, MISFIT)
+
+PARAMETER_NAMES = ("hs_m", "tp_s", "direction_from_rad", "spreading_exponent", "gamma")
+_BOUNDS = (
+    (math.log(0.02), math.log(25.0)),  # ln Hs [m]
+    (math.log(2.5), math.log(25.0)),  # ln Tp [s]
+    (-4.0 * math.pi, 4.0 * math.pi),  # direction [rad], wrapped afterwards
+    (math.log(0.5), math.log(150.0)),  # ln s [-]
+    (GAMMA_RANGE[0], 7.0),  # gamma [-]
+)
+# gamma is weakly identifiable from ship motions (the ship filters the spectrum's upper flank, where gamma
+# and Hs trade): a normal prior (mean, standard deviation) [-] keeps it near the mean JONSWAP value unless
+# the spectra insist.
+GAMMA_PRIOR = (3.3, 1.0)
+_HANN_BINS_PER_INDEPENDENT = 1.5  # the Hann window's noise bandwidth [bins]: neighbouring bins correlate
+_HANN_HALF_OVERLAP_CORRELATION = 0.167  # Welch (1967): between segments overlapping by 50 %
+
+
+@dataclass(frozen=True)
+class EstimatorSettings:
+    """The estimator's documented parameters (module docstring; docs/wave-estimation.md).
+
+    Attributes
+    ----------
+    sample_rate_hz : float
+        Rate the channels are resampled to [Hz] (waves above its Nyquist frequency move no ship).
+    segment_s : float
+        Welch segment length [s]: the frequency resolution is 2 pi / segment_s [rad/s].
+    overlap : float
+        Overlap of neighbouring segments [-], in [0, 1).
+    min_duration_s : float
+        Shortest window that is estimated [s].
+    max_gap_s : float
+        Largest step between samples that is not a gap [s].
+    max_dropped_fraction : float
+        Largest fraction [-] of samples with a repeated or backward stamp (dropped) before the clock is not
+        trusted.
+    max_yaw_change_rad : float
+        Largest change of the one-minute mean heading within the window [rad].
+    clipped_fraction : float
+        A channel with more than this fraction [-] of its samples held at its maximum or minimum (the sample
+        before at the same value) is saturated.
+    lowest_omega_rad_s : float
+        Lower end of the fitted band [rad/s] (swell longer than 2 pi / this is not sought).
+    informative_fraction : float
+        The band's upper end: where no channel responds to more than this fraction [-] of the wave any more.
+    n_directions : int
+        Directions of the spreading quadrature over the full circle [-].
+    noise : SensorNoise
+        The MRU's white noise (the diagonal floor of the likelihood).
+    unmodelled_fraction : float
+        A flat floor [-] on each channel's diagonal, this fraction of its largest measured density: motions
+        the linear model cannot explain (the roll that the heave and the wave's lever excite at the roll
+        resonance, parametrically, where the sea itself has no energy).  Keep it small: any power on the
+        diagonal that the data do not have makes the model less coherent than the channels are, and the
+        likelihood then trades it for a lower Hs (1e-3 already costs a few per cent).
+    max_misfit : float
+        Mean deviance per bin and channel above which an estimate is flagged MISFIT [-].
+    uncertainty_inflation : float
+        Factor on the curvature's standard deviations [-].
+    calm_noise_ratio : float
+        Below this ratio [-] of a channel's measured in-band variance to its sensor-noise variance in the
+        band, for every channel, the water is too calm to tell.
+    """
+
+    sample_rate_hz: float = 2.0
+    segment_s: float = 200.0
+    overlap: float = 0.5
+    min_duration_s: float = 600.0
+    max_gap_s: float = 1.0
+    max_dropped_fraction: float = 0.01
+    max_yaw_change_rad: float = math.radians(10.0)
+    clipped_fraction: float = 0.005
+    lowest_omega_rad_s: float = 0.2
+    informative_fraction: float = 0.05
+    n_directions: int = 72
+    noise: SensorNoise = field(default_factory=SensorNoise)
+    unmodelled_fraction: float = 1e-4
+    max_misfit: float = 3.0
+    uncertainty_inflation: float = 1.0
+    calm_noise_ratio: float = 4.0
+
+    def __post_init__(self) -> None:
+        positive = ("sample_rate_hz", "segment_s", "min_duration_s", "max_gap_s", "lowest_omega_rad_s")
+        for name in positive:
+            value = float(getattr(self, name))
+            if not (math.isfinite(value) and value > 0.0):
+                raise InputError(f"estimator setting {name} = {value!r}: must be finite and > 0")
+        if not 0.0 <= self.overlap < 1.0:
+            raise InputError(f"estimator setting overlap = {self.overlap!r}: must be in [0, 1)")
+        if self.min_duration_s < 2.0 * self.segment_s:
+            raise InputError(
+                f"estimator settings: min_duration_s ({self.min_duration_s:g} s) must be at least two "
+                f"segments ({2.0 * self.segment_s:g} s)"
+            )
+        if int(self.n_directions) < 8:
+            raise InputError(f"estimator setting n_directions = {self.n_directions!r}: must be >= 8")
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """One standard deviation of each estimated value (NaN where not estimated).
+
+    Attributes
+    ----------
+    hs_m, tp_s, direction_rad, spreading_exponent, gamma : float
+        [m], [s], [rad], [-], [-].
+    """
+
+    hs_m: float
+    tp_s: float
+    direction_rad: float
+    spreading_exponent: float
+    gamma: float
+
+
+@dataclass(frozen=True, eq=False)
+class FittedSpectra:
+    """Measured and fitted cross-spectral matrices over the band (for plots and checks).
+
+    Attributes
+    ----------
+    omega_rad_s : np.ndarray, shape (n_b,)
+    measured, fitted : np.ndarray of complex, shape (n_b, 3, 3)
+        C_ij [unit_i unit_j s/rad] of (heave [m], roll [rad], pitch [rad]); fitted includes the noise floor.
+    """
+
+    omega_rad_s: npt.NDArray[np.float64]
+    measured: npt.NDArray[np.complex128]
+    fitted: npt.NDArray[np.complex128]
+
+
+@dataclass(frozen=True, eq=False)
+class WaveEstimate:
+    """The estimator's answer for one window.
+
+    Attributes
+    ----------
+    quality : str
+        One of ``QUALITIES``: OK, MISFIT (numbers given, flagged) or a refusal (no numbers).
+    reason : str
+        One line: what was found, or why there is no estimate.
+    sea_state : EarthSeaState or None
+        The estimate (stamped with the window's end), None when refused.
+    uncertainty : Uncertainty or None
+    mean_yaw_rad : float
+        Circular mean of the ship's yaw over the window, ENU [rad] (NaN when refused before it).
+    misfit : float
+        Mean deviance per bin and channel [-] (NaN when refused).
+    spectra : FittedSpectra or None
+    """
+
+    quality: str
+    reason: str
+    sea_state: EarthSeaState | None = None
+    uncertainty: Uncertainty | None = None
+    mean_yaw_rad: float = math.nan
+    misfit: float = math.nan
+    spectra: FittedSpectra | None = None
+
+    @property
+    def usable(self) -> bool:
+        """True when the estimate carries numbers fit for a decision (quality OK)."""
+        return self.quality == OK and self.sea_state is not None
+
+
+# ------------------------------------------------------------------------------------------ the record
+
+
+@dataclass(frozen=True, eq=False)
+class CheckedRecord:
+    """A record that passed :func:`check_record`: uniform samples of the three channels.
+
+    Attributes
+    ----------
+    channels : np.ndarray, shape (3, n)
+        Heave [m], roll [rad], pitch [rad] every 1 / sample_rate_hz [s].
+    sample_rate_hz : float
+    raw_rate_hz : float
+        The record's own mean sample rate [Hz] (white sensor noise spreads over its band).
+    mean_yaw_rad : float
+        ENU [rad].
+    end_s : float
+        Time of the last sample [s].
+    """
+
+    channels: npt.NDArray[np.float64]
+    sample_rate_hz: float
+    raw_rate_hz: float
+    mean_yaw_rad: float
+    end_s: float
+
+
+def _refuse(quality: str, reason: str, mean_yaw_rad: float = math.nan) -> WaveEstimate:
+    return WaveEstimate(quality, reason, mean_yaw_rad=mean_yaw_rad)
+
+
+def _longest_stretch(time_s: npt.NDArray[np.float64], max_gap_s: float) -> slice:
+    breaks = np.flatnonzero(np.diff(time_s) > max_gap_s) + 1
+    edges = np.concatenate([[0], breaks, [time_s.size]])
+    spans = time_s[edges[1:] - 1] - time_s[edges[:-1]]
+    k = int(np.argmax(spans))
+    return slice(int(edges[k]), int(edges[k + 1]))
+
+
+def check_record(record: MotionRecord, settings: EstimatorSettings) -> CheckedRecord | WaveEstimate:
+    """The record's usable stretch resampled to a uniform grid, or a refusal with its reason."""
+    columns = np.vstack([record.heave_m, record.roll_rad, record.pitch_rad, record.yaw_rad])
+    t = record.time_s
+    finite_t = np.isfinite(t)
+    for name, column in zip(CHANNELS + ("yaw_rad",), columns, strict=True):
+        if not np.any(np.isfinite(column) & finite_t):
+            return _refuse(MISSING, f"{name} has no finite samples")
+    # Keep finite samples whose stamp moves forward (a repeated or backward stamp is dropped, not reordered:
+    # the sample order is what the sensor gave).
+    keep = finite_t & np.all(np.isfinite(columns), axis=0)
+    t, columns = t[keep], columns[:, keep]
+    forward = np.concatenate([[True], t[1:] > np.maximum.accumulate(t)[:-1]])
+    dropped_stamps = int(np.count_nonzero(~forward))
+    if dropped_stamps > settings.max_dropped_fraction * max(t.size, 1):
+        return _refuse(
+            STAMPS,
+            f"{dropped_stamps} of {t.size} samples have a repeated or backward stamp (the clock jumps back?)",
+        )
+    t, columns = t[forward], columns[:, forward]
+    if t.size < 3 or t[-1] - t[0] < settings.min_duration_s:
+        span = t[-1] - t[0] if t.size else 0.0
+        return _refuse(
+            TOO_SHORT, f"window of {span:.0f} s, at least {settings.min_duration_s:.0f} s of samples needed"
+        )
+    stretch = _longest_stretch(t, settings.max_gap_s)
+    t, columns = t[stretch], columns[:, stretch]
+    if t[-1] - t[0] < settings.min_duration_s:
+        return _refuse(
+            GAPS,
+            f"the longest stretch without a gap over {settings.max_gap_s:g} s is {t[-1] - t[0]:.0f} s "
+            f"(at least {settings.min_duration_s:.0f} s needed)",
+        )
+    yaw = np.unwrap(columns[3])
+    mean_yaw = wrap_pi(float(np.angle(np.mean(np.exp(1j * yaw)))))
+    minute = max(1, int(round(60.0 / max(float(np.median(np.diff(t))), 1e-6))))
+    if yaw.size > minute:
+        smooth = np.convolve(yaw, np.ones(minute) / minute, mode="valid")
+        turned = float(smooth.max() - smooth.min())
+        if turned > settings.max_yaw_change_rad:
+            return _refuse(
+                YAW_TURN,
+                f"the heading changed by {math.degrees(turned):.0f} deg in the window (at most "
+                f"{math.degrees(settings.max_yaw_change_rad):.0f} deg)",
+                mean_yaw,
+            )
+    for name, column in zip(CHANNELS, columns[:3], strict=True):
+        low, high = column.min(), column.max()
+        if high == low:
+            return _refuse(MISSING, f"{name} does not move (a constant {low:g})", mean_yaw)
+        # A clipped sensor holds its limit: count samples at an extreme whose successor is there too.
+        clipped = max(
+            np.count_nonzero((column[1:] == column[:-1]) & (column[1:] == extreme)) for extreme in (low, high)
+        ) / (column.size - 1)
+        if clipped > settings.clipped_fraction:
+            return _refuse(
+                SATURATED,
+                f"{name} sits at its extreme in {100 * clipped:.1f} % of the samples (clipped sensor?)",
+                mean_yaw,
+            )
+    fs = settings.sample_rate_hz
+    n_raw = t.size
+    rate_raw = (n_raw - 1) / (t[-1] - t[0])
+    # Anti-alias: interpolate to a uniform grid at an integer multiple of fs near the raw rate, then
+    # decimate with resample_poly's FIR (flat in the wave band).
+    factor = max(1, int(round(rate_raw / fs)))
+    fine = np.arange(t[0], t[-1], 1.0 / (fs * factor))
+    uniform = np.vstack([np.interp(fine, t, c) for c in columns[:3]])
+    channels = signal.resample_poly(uniform, 1, factor, axis=1) if factor > 1 else uniform
+    return CheckedRecord(np.ascontiguousarray(channels), fs, float(rate_raw), mean_yaw, float(t[-1]))
+
+
+@dataclass(frozen=True, eq=False)
+class MeasuredSpectra:
+    """Welch cross-spectral matrices of the three channels.
+
+    Attributes
+    ----------
+    omega_rad_s : np.ndarray, shape (n_f,)
+    matrices : np.ndarray of complex, shape (n_f, 3, 3)
+        One-sided densities [unit_i unit_j s/rad], Hermitian per frequency.
+    degrees_of_freedom : float
+        Equivalent number of independent segments [-].
+    segment_s : float
+    """
+
+    omega_rad_s: npt.NDArray[np.float64]
+    matrices: npt.NDArray[np.complex128]
+    degrees_of_freedom: float
+    segment_s: float
+
+
+def measured_spectra(checked: CheckedRecord, settings: EstimatorSettings) -> MeasuredSpectra:
+    """Welch's cross-spectral matrices (module docstring, step 2)."""
+    fs = checked.sample_rate_hz
+    n_seg = int(round(settings.segment_s * fs))
+    step = max(1, int(round(n_seg * (1.0 - settings.overlap))))
+    x = checked.channels
+    starts = np.arange(0, x.shape[1] - n_seg + 1, step)
+    window = signal.windows.hann(n_seg, sym=False)
+    segments = np.stack([x[:, s : s + n_seg] for s in starts], axis=1)  # (3, K, n_seg)
+    segments = signal.detrend(segments, axis=-1, type="linear") * window
+    spectra = np.fft.rfft(segments, axis=-1)  # (3, K, n_f)
+    # <conj(X_i) X_j>: one-sided, per rad/s (2 dt / (2 pi sum w^2)).
+    scale = 2.0 / (fs * 2.0 * math.pi * float(np.sum(window**2)))
+    matrices = np.einsum("ikf,jkf->fij", np.conj(spectra), spectra) * (scale / len(starts))
+    matrices[0] *= 0.5  # no negative-frequency twin at 0 (and at Nyquist for even n_seg)
+    if n_seg % 2 == 0:
+        matrices[-1] *= 0.5
+    omega = 2.0 * math.pi * np.fft.rfftfreq(n_seg, 1.0 / fs).astype(np.float64)
+    k = len(starts)
+    c = _HANN_HALF_OVERLAP_CORRELATION if abs(settings.overlap - 0.5) < 0.01 else 0.0
+    dof = k / (1.0 + 2.0 * c**2 * (k - 1) / k) if k > 1 else 1.0
+    return MeasuredSpectra(omega, matrices, dof, n_seg / fs)
+
+
+# ------------------------------------------------------------------------------------------- the model
+
+
+@dataclass(frozen=True, eq=False)
+class MotionTransfer:
+    """Transfer functions of (heave, roll, pitch) per unit wave amplitude on a grid of encounter angles.
+
+    Attributes
+    ----------
+    omega_rad_s : np.ndarray, shape (n_w,)
+    encounter_rad : np.ndarray, shape (n_mu,)
+        Uniform over [0, 2 pi) (``waves.headings``: 0 from astern, pi/2 from starboard).
+    transfer : np.ndarray of complex, shape (3, n_w, n_mu)
+        [m/m, rad/m, rad/m], e^{-i w t} convention, at the CG relative to the elevation there.
+    roll_rate_std_rad_s : float
+        The roll rate at which the quadratic roll damping was linearised [rad/s].
+    """
+
+    omega_rad_s: npt.NDArray[np.float64]
+    encounter_rad: npt.NDArray[np.float64]
+    transfer: npt.NDArray[np.complex128]
+    roll_rate_std_rad_s: float
+
+
+def motion_transfer(
+    model: CoupledModel,
+    response: LinearResponse,
+    omega_rad_s: npt.ArrayLike,
+    n_directions: int = 72,
+    roll_rate_std_rad_s: float = 0.0,
+) -> MotionTransfer:
+    """Heave and pitch from ``response``; roll of the coupled ship and load of ``model`` (its lift), the
+    quadratic roll damping linearised at ``roll_rate_std_rad_s`` [rad/s]."""
+    w = np.asarray(omega_rad_s, dtype=np.float64)
+    mu = np.arange(int(n_directions), dtype=np.float64) * (2.0 * math.pi / int(n_directions))
+    grid_w, grid_mu = np.meshgrid(w, mu, indexing="ij")
+    linear = response.evaluate(grid_w, grid_mu)  # (6, n_w, n_mu)
+    inputs = input_transfer(response, grid_w, grid_mu, model.vessel.length_pp_m)
+    roll = coupled_response(linearise(model, roll_rate_std_rad_s=roll_rate_std_rad_s), w, inputs)[0]
+    transfer = np.stack([linear[_HEAVE], roll, linear[_PITCH]])
+    return MotionTransfer(w, mu, transfer, float(roll_rate_std_rad_s))
+
+
+def informative_band(transfer: MotionTransfer, settings: EstimatorSettings) -> tuple[float, float]:
+    """(low, high) [rad/s]: from ``lowest_omega_rad_s`` up to the highest frequency where some channel's
+    largest response (heave per unit amplitude, roll and pitch per unit slope k = w^2 / g) over the encounter
+    angles is at least ``informative_fraction``."""
+    w = transfer.omega_rad_s
+    slope = np.maximum(w**2 / GRAVITY_M_S2, 1e-12)
+    normalised = np.abs(transfer.transfer).max(axis=2) / np.vstack([np.ones_like(w), slope, slope])
+    responsive = np.flatnonzero(np.any(normalised >= settings.informative_fraction, axis=0))
+    low = settings.lowest_omega_rad_s
+    high = float(w[responsive[-1]]) if responsive.size else low
+    return low, high
+
+
+# ------------------------------------------------------------------- the likelihood (the hot kernel)
+
+# The independent real numbers of a Hermitian 3 x 3 matrix, in this order: the diagonal (0, 0), (1, 1),
+# (2, 2); the real parts of (0, 1), (0, 2), (1, 2); their imaginary parts.
+_PAIRS = ((0, 1), (0, 2), (1, 2))
+N_PARTS = 9
+
+
+def hermitian_parts(matrices: npt.NDArray[np.complex128]) -> npt.NDArray[np.float64]:
+    """(n, 9) parts of (n, 3, 3) Hermitian matrices (order above)."""
+    upper = np.stack([matrices[:, i, j] for i, j in _PAIRS], axis=1)
+    diagonal = np.stack([matrices[:, k, k].real for k in range(N_CHANNELS)], axis=1)
+    return np.concatenate([diagonal, upper.real, upper.imag], axis=1)
+
+
+def hermitian_matrices(parts: npt.NDArray[np.float64]) -> npt.NDArray[np.complex128]:
+    """(n, 3, 3) Hermitian matrices from their (n, 9) parts."""
+    out = np.empty((parts.shape[0], N_CHANNELS, N_CHANNELS), dtype=np.complex128)
+    for k in range(N_CHANNELS):
+        out[:, k, k] = parts[:, k]
+    for k, (i, j) in enumerate(_PAIRS):
+        value = parts[:, 3 + k] + 1j * parts[:, 6 + k]
+        out[:, i, j] = value
+        out[:, j, i] = np.conj(value)
+    return out
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=True)
+def _model_parts(
+    x: Floats, omega_fine: Floats, gamma_grid: Floats, gamma_norm: Floats, products: Floats,
+    encounter: Floats, mean_yaw: float, row: Floats, n_sub: int, floor: Floats, fine: Floats,
+    spread: Floats, out: Floats,
+) -> None:  # fmt: skip
+    """(fastmath: the sums over directions vectorise; the fit needs no last bit.)
+
+    The model's parts (n_b, 9) at the fitted variables x = (ln Hs, ln Tp, direction, ln s, gamma) into
+    ``out``: JONSWAP x cos-2s through the transfer products (n_fine, 9, n_mu), smoothed by the window's
+    kernel ``row`` (each bin b reads fine points n_sub b ..), the floor (3,) on the diagonal.  ``fine``
+    (n_fine, 9) and ``spread`` (n_mu,) are scratch."""
+    hs, tp, s, gamma = math.exp(x[0]), math.exp(x[1]), math.exp(x[3]), x[4]
+    # cos-2s weights around the mean encounter angle, normalised to a sum of 1 (log space: s may be large)
+    mu_mean = x[2] + math.pi - mean_yaw
+    top = -1e300
+    for m in range(encounter.shape[0]):
+        delta = encounter[m] - mu_mean
+        delta -= 2.0 * math.pi * math.floor((delta + math.pi) / (2.0 * math.pi))
+        c = math.cos(0.5 * delta)
+        spread[m] = 2.0 * s * math.log(c) if c > 1e-300 else -1e300
+        top = max(top, spread[m])
+    total = 0.0
+    for m in range(encounter.shape[0]):
+        spread[m] = math.exp(spread[m] - top)
+        total += spread[m]
+    wp = 2.0 * math.pi / tp
+    norm = np.interp(gamma, gamma_grid, gamma_norm)
+    log_gamma = math.log(gamma)
+    for f in range(omega_fine.shape[0]):
+        nu = omega_fine[f] / wp
+        sigma = JONSWAP_SIGMA_BELOW_PEAK if nu <= 1.0 else JONSWAP_SIGMA_ABOVE_PEAK
+        shape = (
+            (5.0 / 16.0)
+            * nu**-5
+            * math.exp(-1.25 * nu**-4)
+            * math.exp(log_gamma * math.exp(-0.5 * ((nu - 1.0) / sigma) ** 2))
+        )
+        density = hs * hs / wp * norm * shape / total
+        for k in range(N_PARTS):
+            acc = 0.0
+            for m in range(encounter.shape[0]):
+                acc += products[f, k, m] * spread[m]
+            fine[f, k] = acc * density
+    for b in range(out.shape[0]):
+        for k in range(N_PARTS):
+            acc = 0.0
+            for j in range(row.shape[0]):
+                acc += row[j] * fine[n_sub * b + j, k]
+            out[b, k] = acc
+        for k in range(N_CHANNELS):
+            out[b, k] += floor[k]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _bin_terms(
+    model: npt.NDArray[np.float64], measured: npt.NDArray[np.float64], b: int
+) -> tuple[float, float]:
+    """(ln det M, tr(M^-1 C)) of bin b of Hermitian parts (n_b, 9); ln det = nan when M is not positive."""
+    a, bb, c = model[b, 0], model[b, 1], model[b, 2]
+    d = complex(model[b, 3], model[b, 6])  # M[0, 1]
+    e = complex(model[b, 4], model[b, 7])  # M[0, 2]
+    f = complex(model[b, 5], model[b, 8])  # M[1, 2]
+    det = (
+        a * bb * c + 2.0 * (d * f * e.conjugate()).real - a * abs(f) ** 2 - bb * abs(e) ** 2 - c * abs(d) ** 2
+    )
+    if not det > 0.0:
+        return math.nan, math.nan
+    # adjugate of the Hermitian M (the inverse times det); it is Hermitian too
+    i00, i11, i22 = bb * c - abs(f) ** 2, a * c - abs(e) ** 2, a * bb - abs(d) ** 2
+    i01 = e * f.conjugate() - d * c
+    i02 = d * f - e * bb
+    i12 = e * d.conjugate() - a * f
+    ca, cb, cc = measured[b, 0], measured[b, 1], measured[b, 2]
+    cd = complex(measured[b, 3], measured[b, 6])
+    ce = complex(measured[b, 4], measured[b, 7])
+    cf = complex(measured[b, 5], measured[b, 8])
+    trace = i00 * ca + i11 * cb + i22 * cc
+    trace += 2.0 * (i01 * cd.conjugate() + i02 * ce.conjugate() + i12 * cf.conjugate()).real
+    return math.log(det), trace / det
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _whittle(model: npt.NDArray[np.float64], measured: npt.NDArray[np.float64]) -> tuple[float, float]:
+    """(sum of ln det M + tr(M^-1 C), sum of the deviance tr(M^-1 C) - ln det(M^-1 C) - 3) over the bins;
+    (inf, inf) when a model matrix is not positive definite."""
+    total = 0.0
+    deviance = 0.0
+    for b in range(model.shape[0]):
+        logdet, trace = _bin_terms(model, measured, b)
+        if math.isnan(logdet):
+            return math.inf, math.inf
+        # ln det C for the deviance, from the same formula with the measured as the model
+        log_measured, _ = _bin_terms(measured, measured, b)
+        total += logdet + trace
+        deviance += trace - (log_measured - logdet) - N_CHANNELS
+    return total, deviance
+
+
+@lru_cache(maxsize=1)
+def _normalisation_table() -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """A_gamma on a grid of gamma (the fit varies gamma continuously; the exact value costs a quadrature)."""
+    gamma = np.linspace(GAMMA_RANGE[0], _BOUNDS[4][1], 49)
+    return gamma, np.array([jonswap_normalisation(float(g)) for g in gamma])
+
+
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    """The fit of one window: the measured parts, the model's pieces, scaled by each channel's RMS."""
+
+    measured: npt.NDArray[np.float64]  # (n_b, 9) parts of the measured matrices, scaled
+    products: npt.NDArray[np.float64]  # (n_fine, 9, n_mu): the parts of H_i H_j^*, scaled
+    row: npt.NDArray[np.float64]  # the Welch window's kernel over 6 n_sub + 1 fine points, sum 1
+    n_sub: int  # fine points per bin
+    omega_fine: npt.NDArray[np.float64]  # (n_fine,), from 3 bins below the first bin
+    encounter_rad: npt.NDArray[np.float64]  # (n_mu,)
+    floor: npt.NDArray[np.float64]  # (3,): the sensor noise and the unmodelled motions, scaled
+    weight: float  # independent observations per bin (degrees of freedom / bin correlation)
+    mean_yaw_rad: float
+
+    def parts(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """The model's parts (n_b, 9) at the fitted variables ``x``, scaled."""
+        out = np.empty_like(self.measured)
+        gamma_grid, gamma_norm = _normalisation_table()
+        _model_parts(
+            np.asarray(x, dtype=np.float64), self.omega_fine, gamma_grid, gamma_norm, self.products,
+            self.encounter_rad, self.mean_yaw_rad, self.row, self.n_sub, self.floor,
+            np.empty((self.omega_fine.size, N_PARTS)), np.empty(self.encounter_rad.size), out,
+        )  # fmt: skip
+        return out
+
+    def negative_log_likelihood(self, x: npt.NDArray[np.float64]) -> float:
+        """Whittle's negative log-likelihood plus the gamma prior [-]; 1e300 where the model is singular."""
+        total, _ = _whittle(self.parts(x), self.measured)
+        if not math.isfinite(total):
+            return 1e300
+        return self.weight * total + 0.5 * ((x[4] - GAMMA_PRIOR[0]) / GAMMA_PRIOR[1]) ** 2
+
+    def mean_deviance(self, x: npt.NDArray[np.float64]) -> float:
+        """Mean over bins and channels of tr(M^-1 C) - ln det(M^-1 C) - 3: 0 for a perfect fit [-]."""
+        _, deviance = _whittle(self.parts(x), self.measured)
+        return deviance / (self.measured.shape[0] * N_CHANNELS)
+
+
+def _welch_row(n_sub: int, n_seg: int) -> npt.NDArray[np.float64]:
+    """The Hann window's spectral kernel |W|^2 at offsets of 1 / n_sub bins from -3 to +3 bins (a zero-padded
+    FFT gives |W| at exactly those offsets; the side lobes are 40 dB down at 3 bins), normalised to sum 1."""
+    power = np.abs(np.fft.fft(signal.windows.hann(n_seg, sym=False), n_sub * n_seg)) ** 2
+    row = power[np.arange(-3 * n_sub, 3 * n_sub + 1) % power.size]
+    return row / row.sum()
+
+
+def estimate_sea_state(
+    record: MotionRecord,
+    model: CoupledModel,
+    response: LinearResponse,
+    settings: EstimatorSettings | None = None,
+) -> WaveEstimate:
+    """The sea state of one window of motions (module docstring) for the ship and lift of ``model``.  Never
+    raises for bad data: a record that cannot be estimated gives a refusal with its reason (``QUALITIES``).
+    """
+    settings = EstimatorSettings() if settings is None else settings
+    checked = check_record(record, settings)
+    if isinstance(checked, WaveEstimate):
+        return checked
+    spectra = measured_spectra(checked, settings)
+    d_omega = 2.0 * math.pi / spectra.segment_s
+    # The band from the transfer functions (on the bins up to Nyquist).
+    probe = motion_transfer(model, response, spectra.omega_rad_s[1:], n_directions=24)
+    low, high = informative_band(probe, settings)
+    in_band = (spectra.omega_rad_s >= low) & (spectra.omega_rad_s <= high)
+    if np.count_nonzero(in_band) < 6:
+        return _refuse(MISSING, f"the informative band {low:.2f} .. {high:.2f} rad/s holds under 6 bins")
+    omega_b = spectra.omega_rad_s[in_band]
+    measured = spectra.matrices[in_band]
+    # Noise: white at the raw rate is S = sigma^2 / (pi f_s) per rad/s; heave noise on the in-band bins.
+    noise_density = settings.noise.std**2 / (math.pi * checked.raw_rate_hz)
+    auto = np.einsum("bii->bi", measured).real  # (n_b, 3)
+    in_band_var = auto.sum(axis=0) * d_omega
+    noise_var = noise_density * (high - low)
+    if np.all(in_band_var < settings.calm_noise_ratio * np.maximum(noise_var, 1e-30)):
+        return _refuse(
+            TOO_CALM,
+            f"the motions are within the sensor noise (heave {math.sqrt(in_band_var[0]):.3f} m RMS in "
+            f"{low:.2f} .. {high:.2f} rad/s)",
+            checked.mean_yaw_rad,
+        )
+    roll_rate_std = math.sqrt(
+        float(np.sum(omega_b**2 * np.maximum(auto[:, 1] - noise_density[1], 0.0))) * d_omega
+    )
+    n_sub = 3  # fine points per bin for the window's smoothing
+    omega_fine = omega_b[0] + d_omega * (np.arange(n_sub * (omega_b.size + 6) + 1) / n_sub - 3.0)
+    transfer = motion_transfer(model, response, omega_fine, settings.n_directions, roll_rate_std)
+    scale = np.sqrt(np.maximum(in_band_var, noise_var + 1e-30))  # each channel's in-band RMS
+    h = transfer.transfer / scale[:, None, None]
+    cross = h[:, None] * np.conj(h[None, :])  # (3, 3, n_fine, n_mu)
+    products = np.moveaxis(hermitian_parts(np.moveaxis(cross, (0, 1), (2, 3)).reshape(-1, 3, 3)), 1, 0)
+    n_seg = int(round(spectra.segment_s * checked.sample_rate_hz))
+    problem = _Problem(
+        measured=hermitian_parts(measured / np.outer(scale, scale)),
+        products=np.ascontiguousarray(np.moveaxis(products.reshape(N_PARTS, omega_fine.size, -1), 0, 1)),
+        row=_welch_row(n_sub, n_seg),
+        n_sub=n_sub,
+        omega_fine=omega_fine,
+        encounter_rad=transfer.encounter_rad,
+        floor=(noise_density + settings.unmodelled_fraction * auto.max(axis=0)) / scale**2,
+        weight=spectra.degrees_of_freedom / _HANN_BINS_PER_INDEPENDENT,
+        mean_yaw_rad=checked.mean_yaw_rad,
+    )
+    best = _fit(problem, omega_b, auto[:, 0])
+    misfit = problem.mean_deviance(best)
+    uncertainty = _uncertainty(problem, best, settings.uncertainty_inflation)
+    sea = EarthSeaState(
+        hs_m=math.exp(best[0]),
+        tp_s=math.exp(best[1]),
+        direction_from_rad=wrap_pi(float(best[2])),
+        spreading_exponent=math.exp(best[3]),
+        gamma=float(best[4]),
+        stamp_s=checked.end_s,
+    )
+    quality = OK if misfit <= settings.max_misfit else MISFIT
+    reason = (
+        f"Hs {sea.hs_m:.2f} +- {uncertainty.hs_m:.2f} m, Tp {sea.tp_s:.1f} +- {uncertainty.tp_s:.1f} s, "
+        f"from {math.degrees(sea.direction_from_rad):.0f} +- "
+        f"{math.degrees(uncertainty.direction_rad):.0f} deg ENU, s {sea.spreading_exponent:.1f}; "
+        f"misfit {misfit:.2f}"
+    )
+    if quality == MISFIT:
+        reason += f" > {settings.max_misfit:g}: the fitted sea does not explain the motions"
+    fitted = hermitian_matrices(problem.parts(best)) * np.outer(scale, scale)
+    return WaveEstimate(
+        quality,
+        reason,
+        sea,
+        uncertainty,
+        checked.mean_yaw_rad,
+        misfit,
+        FittedSpectra(omega_b, measured, fitted),
+    )
+
+
+def _fit(
+    problem: _Problem, omega_b: npt.NDArray[np.float64], heave_auto: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """Several starts around the compass (the mirror minima), the best few refined (L-BFGS-B)."""
+    tp0 = min(max(2.0 * math.pi / float(omega_b[int(np.argmax(heave_auto))]), 3.0), 24.0)
+    starts = []
+    for direction in np.arange(8) * (math.pi / 4.0):
+        x = np.array([0.0, math.log(tp0), direction, math.log(4.0), 2.5])
+        # Hs from the heave variance: the model is quadratic in Hs.
+        model_heave = float(np.sum(problem.parts(x)[:, 0] - problem.floor[0]))
+        measured_heave = float(np.sum(problem.measured[:, 0]))
+        x[0] = 0.5 * math.log(max(measured_heave, 1e-12) / max(model_heave, 1e-12))
+        x[0] = min(max(x[0], _BOUNDS[0][0]), _BOUNDS[0][1])
+        starts.append((problem.negative_log_likelihood(x), x))
+    starts.sort(key=lambda item: item[0])
+    results = [
+        optimize.minimize(
+            problem.negative_log_likelihood,
+            x0,
+            method="L-BFGS-B",
+            bounds=_BOUNDS,
+            options={"maxiter": 80, "ftol": 1e-7},
+        )
+        for _, x0 in starts[:2]
+    ]
+    best = min(results, key=lambda r: r.fun)
+    return np.asarray(best.x, dtype=np.float64)
+
+
+def _uncertainty(problem: _Problem, x: npt.NDArray[np.float64], inflation: float) -> Uncertainty:
+    """Standard deviations from the inverse Hessian of the negative log-likelihood (central differences in
+    the fitted variables ln Hs, ln Tp, direction, ln s, gamma)."""
+    steps = np.array([0.02, 0.02, 0.02, 0.05, 0.05])
+    n = x.size
+    f0 = problem.negative_log_likelihood(x)
+    hessian = np.empty((n, n))
+
+    def shifted(i: int, di: float, j: int, dj: float) -> float:
+        y = x.copy()
+        y[i] += di * steps[i]
+        y[j] += dj * steps[j]
+        return problem.negative_log_likelihood(y)
+
+    for i in range(n):
+        for j in range(i, n):
+            if i == j:
+                value = (shifted(i, 1, i, 0) - 2.0 * f0 + shifted(i, -1, i, 0)) / steps[i] ** 2
+            else:
+                corners = (
+                    shifted(i, 1, j, 1) - shifted(i, 1, j, -1) - shifted(i, -1, j, 1) + shifted(i, -1, j, -1)
+                )
+                value = corners / (4.0 * steps[i] * steps[j])
+            hessian[i, j] = hessian[j, i] = value
+    try:
+        covariance = np.linalg.inv(hessian)
+        variance = np.diag(covariance)
+    except np.linalg.LinAlgError:
+        variance = np.full(n, np.nan)
+    sigma = np.sqrt(np.where(variance > 0.0, variance, np.nan)) * inflation
+    return Uncertainty(
+        hs_m=math.exp(x[0]) * sigma[0],
+        tp_s=math.exp(x[1]) * sigma[1],
+        direction_rad=float(sigma[2]),
+        spreading_exponent=math.exp(x[3]) * sigma[3],
+        gamma=float(sigma[4]),
+    )
