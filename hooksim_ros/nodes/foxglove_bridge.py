@@ -18,6 +18,9 @@
   of each is kept and sent again when a client subscribes, as a late ROS subscriber would get it.
 - Time: the server advertises the ``time`` capability. While ``/clock`` has a publisher, the server time
   and the log time of the messages are its latest value; otherwise the wall clock (log time = receive time).
+- Forwarding: the bridged topics and ``/clock`` are drained through a wait set of the node's own
+  (:func:`hooksim_ros.draining.spin_draining`, as the recorder's), with a pause of ``batch_wait_s`` after a
+  wake-up that found only a trickle; rclpy's executor runs the rest (graph poll, parameters) every 0.1 s.
 
 The topic bookkeeping is pure functions (:func:`topic_changes`, :func:`bind_warning`), testable without DDS.
 """
@@ -41,9 +44,10 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from rosgraph_msgs.msg import Clock
 
 from hooksim_core.errors import HooksimError, InputError
-from hooksim_ros.bag.recorder import CLOCK_TOPIC, subscription_qos, take_waiting
+from hooksim_ros.bag.recorder import CLOCK_TOPIC, subscription_qos
 from hooksim_ros.bag.schema import MessageTypeError, import_message_class, ros2msg_definition
 from hooksim_ros.common import ParameterSpec, declare_all, run_node
+from hooksim_ros.draining import DrainedGroup, drained_subscription, spin_draining, take_waiting
 
 NODE_NAME = "foxglove_bridge"
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
@@ -59,6 +63,15 @@ PARAMETERS = (
     ),
     ParameterSpec("qos_depth", 10, "keep-last depth of the subscriptions", 1, 10000, read_only=True),
     ParameterSpec("exclude", "", "regular expression of topics not to bridge ('' = none)", read_only=True),
+    ParameterSpec(
+        "batch_wait_s",
+        0.005,
+        "pause [s] after a wake-up that forwarded fewer than qos_depth/4 messages, so that the next "
+        "forwards a whole sample (a message's extra latency is at most this)",
+        0.0,
+        0.02,
+        read_only=True,
+    ),
 )
 
 
@@ -143,6 +156,7 @@ class FoxgloveBridge(Node):
         super().__init__(NODE_NAME)
         p = declare_all(self, PARAMETERS)
         self.host, self.qos_depth, self.exclude = p["host"], p["qos_depth"], p["exclude"]
+        self.batch_wait_s = p["batch_wait_s"]
         if self.exclude:
             try:
                 re.compile(self.exclude)
@@ -171,15 +185,18 @@ class FoxgloveBridge(Node):
         ] = {}  # topic -> (subscription, forward)
         self.skipped: set[tuple[str, str]] = set()
         self.clock_ns: int | None = None  # the latest /clock value while /clock has a publisher
-        self.create_subscription(
+        self.next_wall_time = 0.0  # when to broadcast the wall clock next [s, time.monotonic]
+        self.drained = DrainedGroup()  # /clock and the bridged topics: taken by spin_draining
+        self.clock_subscription = drained_subscription(
+            self,
+            self.drained,
             Clock,
             CLOCK_TOPIC,
-            self._on_clock,
             QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
+            raw=False,
         )
         wall = RclpyClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(p["discovery_period_s"], self.discover, clock=wall)
-        self.create_timer(WALL_TIME_PERIOD_S, self._broadcast_wall_time, clock=wall)
         log = self.get_logger()
         log.info(f"Foxglove WebSocket server on ws://{self.host}:{self.port} (Foxglove: Open connection)")
         warning = bind_warning(self.host, self.port)
@@ -230,21 +247,29 @@ class FoxgloveBridge(Node):
             if latched:
                 self.latched[topic.name] = (data, log_time)
 
-        def on_message(data: bytes) -> None:
-            forward(data)
-            self._forward_waiting()
-
-        subscription = self.create_subscription(msg_class, topic.name, on_message, qos, raw=True)
+        subscription = drained_subscription(self, self.drained, msg_class, topic.name, qos, raw=True)
         self.channels[topic.name] = (topic.type_name, channel, subscription)
         self.forwarders[topic.name] = (subscription, forward)
         self.get_logger().info(f"bridging {topic.name} [{topic.type_name}]")
 
-    def _forward_waiting(self) -> None:
-        """Forward what is already waiting on every topic (a sample's messages come together): one executor
-        wake-up for all of them instead of one each (the recorder does the same)."""
-        for subscription, forward in list(self.forwarders.values()):
+    def spin(self) -> None:
+        """Forward until shutdown (what ``run_node`` runs): :func:`hooksim_ros.draining.spin_draining`."""
+        gather = max(1, self.qos_depth // 4)  # the recorder's rule: a pause cannot overflow a queue
+        spin_draining(self, self.drained, self._drain, batch_wait_s=self.batch_wait_s, gather=gather)
+
+    def _drain(self) -> int:
+        """Take what is waiting on /clock (first: the log time of what came after it), then forward what is
+        waiting on every bridged topic. Returns how many messages were taken."""
+        clocks = take_waiting(self.clock_subscription, raw=False)
+        for msg, _ in clocks:
+            self._on_clock(msg)
+        taken = len(clocks)
+        for subscription, forward in self.forwarders.values():
             for data, _ in take_waiting(subscription, raw=True):
                 forward(data)
+                taken += 1
+        self._broadcast_wall_time()
+        return taken
 
     def _remove(self, name: str) -> None:
         del self.forwarders[name]
@@ -261,8 +286,12 @@ class FoxgloveBridge(Node):
         self.server.broadcast_time(self.clock_ns)
 
     def _broadcast_wall_time(self) -> None:
-        if self.clock_ns is None:
+        """The server time from the wall clock while there is no /clock, every ``WALL_TIME_PERIOD_S`` (the
+        drain that calls this runs at least every 0.1 s: spin_draining's poll period; no timer to wake it)."""
+        now = time.monotonic()
+        if self.clock_ns is None and now >= self.next_wall_time:
             self.server.broadcast_time(time.time_ns())
+            self.next_wall_time = now + WALL_TIME_PERIOD_S
 
     def replay_latched(self, topic: str) -> None:
         """Send the last message of a latched topic again (a client has just subscribed to it)."""
