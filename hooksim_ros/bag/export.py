@@ -7,12 +7,11 @@ import json
 import math
 import os
 import re
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from hooksim_ros.bag.layout import MESSAGE_ENCODING, NS_PER_S, SCHEMA_ENCODING, BagError
-from hooksim_ros.bag.reader import BagMessage, open_bag
+from hooksim_ros.bag.layout import NS_PER_S, BagError
+from hooksim_ros.bag.reader import decoded_messages, open_bag, topic_channel
 
 
 def _cell(value: Any) -> str:
@@ -73,40 +72,16 @@ def export_csv(
     any message becomes one JSON cell instead, and ``uint8[]``/``byte[]`` data one hex cell. Floats are
     written with all their digits.
     """
-    from mcap_ros2.decoder import DecoderFactory
-
     bag = open_bag(path)
-    channels = [c for c in bag.channels.values() if c.topic == topic]
-    if not channels:
-        known = ", ".join(bag.topics()) or "none"
-        raise BagError(f"{bag.path} has no topic {topic!r} (topics: {known})")
-    channel = channels[0]
-    schema = next((s for s in bag.state.schemas.values() if s.name == channel.type_name), None)
-    if schema is None or schema.encoding != SCHEMA_ENCODING or channel.message_encoding != MESSAGE_ENCODING:
-        raise BagError(f"{topic}: only ros2msg schemas with cdr messages can be exported")
-    try:
-        decode = DecoderFactory().decoder_for(MESSAGE_ENCODING, schema)
-    except Exception as exc:  # mcap_ros2 raises several kinds on a bad schema
-        raise BagError(f"{topic}: the schema of {schema.name} in the bag does not parse: {exc}") from None
-    assert decode is not None
+    channel = topic_channel(bag, topic)
     start = bag.start_ns or 0
-
-    def decoded() -> Iterator[tuple[BagMessage, Any]]:
-        for m in bag.iter_messages([topic]):
-            try:
-                yield m, decode(m.data)
-            except Exception as exc:
-                raise BagError(
-                    f"{topic}: message at log time {m.log_time_ns} ns does not decode: {exc}"
-                ) from None
-
     # Pass 1: array lengths; pass 2: the columns; pass 3: the rows.
     lengths: dict[str, int] = {}
-    for _, msg in decoded():
+    for _, msg in decoded_messages(bag, topic):
         _walk(msg, "", {}, set(), lengths)
     long_arrays = {pattern for pattern, n in lengths.items() if n > max_array}
     columns: dict[str, None] = {}
-    for _, msg in decoded():
+    for _, msg in decoded_messages(bag, topic):
         row: dict[str, Any] = {}
         _walk(msg, "", row, long_arrays, {})
         columns.update(dict.fromkeys(row))
@@ -119,7 +94,7 @@ def export_csv(
     with handle:
         writer = csv.writer(handle)
         writer.writerow(["log_time_ns", "publish_time_ns", "time_s", *columns])
-        for m, msg in decoded():
+        for m, msg in decoded_messages(bag, topic):
             row = {}
             _walk(msg, "", row, long_arrays, {})
             writer.writerow(

@@ -281,6 +281,47 @@ class BagFile:
             yield BagMessage(self.channels[m.channel_id], m.log_time, m.publish_time, m.data)
 
 
+def topic_channel(bag: BagFile, topic: str) -> ChannelInfo:
+    """The (first) channel of ``topic``; BagError naming the topics the bag has if there is none."""
+    channel = next((c for c in bag.channels.values() if c.topic == topic), None)
+    if channel is None:
+        known = ", ".join(bag.topics()) or "none"
+        raise BagError(f"{bag.path} has no topic {topic!r} (topics: {known})")
+    return channel
+
+
+def decoded_messages(bag: BagFile, topic: str) -> Iterator[tuple[BagMessage, Any]]:
+    """The messages of ``topic`` in log-time order with their decoded values, decoded with ``mcap_ros2``
+    from the bag's own schema (the type need not be installed; an older definition in an old bag still
+    reads).  BagError, raised before the first message, if the bag has no such topic (the message names
+    the topics it has) or its schema is not ros2msg/cdr or does not parse; on a message that does not
+    decode, while iterating."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from hooksim_ros.bag.layout import MESSAGE_ENCODING, SCHEMA_ENCODING
+
+    channel = topic_channel(bag, topic)
+    schema = next((s for s in bag.state.schemas.values() if s.name == channel.type_name), None)
+    if schema is None or schema.encoding != SCHEMA_ENCODING or channel.message_encoding != MESSAGE_ENCODING:
+        raise BagError(f"{topic}: only ros2msg schemas with cdr messages can be decoded")
+    try:
+        decode = DecoderFactory().decoder_for(MESSAGE_ENCODING, schema)
+    except Exception as exc:  # mcap_ros2 raises several kinds on a bad schema
+        raise BagError(f"{topic}: the schema of {schema.name} in the bag does not parse: {exc}") from None
+    assert decode is not None
+
+    def messages() -> Iterator[tuple[BagMessage, Any]]:
+        for m in bag.iter_messages([topic]):
+            try:
+                yield m, decode(m.data)
+            except Exception as exc:
+                raise BagError(
+                    f"{topic}: message at log time {m.log_time_ns} ns does not decode: {exc}"
+                ) from None
+
+    return messages()
+
+
 def _channel_info(record: Any, schemas: Mapping[int, Any]) -> ChannelInfo:
     schema = schemas.get(record.schema_id)
     return ChannelInfo(
