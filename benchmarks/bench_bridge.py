@@ -143,8 +143,12 @@ def main() -> int:
                 frame = ws.recv(timeout=0.5)
                 if isinstance(frame, str) and json.loads(frame)["op"] == "advertise":
                     channels.update({c["id"]: c["topic"] for c in json.loads(frame)["channels"]})
-        subscriptions = [{"id": c, "channelId": c} for c in channels]
-        ws.send(json.dumps({"op": "subscribe", "subscriptions": subscriptions}))
+
+        def subscribe(channel_ids: list[int]) -> None:
+            subscriptions = [{"id": c, "channelId": c} for c in channel_ids]
+            ws.send(json.dumps({"op": "subscribe", "subscriptions": subscriptions}))
+
+        subscribe(list(channels))
         time.sleep(1.0)  # the latched messages and the first of each stream
         with contextlib.suppress(TimeoutError):
             while True:
@@ -157,6 +161,11 @@ def main() -> int:
                 frame = ws.recv(timeout=0.5)
                 if isinstance(frame, bytes) and frame[0] == 1:
                     received.append((struct.unpack_from("<I", frame, 1)[0], time.time_ns(), frame[13:]))
+                elif isinstance(frame, str) and json.loads(frame)["op"] == "advertise":
+                    # A channel the bridge found late (a slow node's topic): a client subscribes to it too.
+                    new = {c["id"]: c["topic"] for c in json.loads(frame)["channels"]}
+                    channels.update(new)
+                    subscribe(list(new))
         wall = time.monotonic() - wall_start
         cpu = cpu_seconds(bridge.pid) - cpu_start
         stop.set()

@@ -275,6 +275,8 @@ def test_bridge_forwards_every_topic_of_the_simulator(free_port: int) -> None:
 
 
 def test_bridge_survives_unknown_types_vanished_channels_and_dropped_clients(free_port: int) -> None:
+    from rcl_interfaces.srv import GetParameters
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from std_msgs.msg import String
 
     # The bridge's own process cannot import tf2_msgs (as on a machine without that package).
@@ -291,6 +293,23 @@ def test_bridge_survives_unknown_types_vanished_channels_and_dropped_clients(fre
                 bridge.wait_for_line(LISTENING, 60)
                 skipped = bridge.wait_for_line(r"skipping /tf: (.*)", 20)
                 assert "tf2_msgs/msg/TFMessage" in skipped.group(1) and "\n" not in skipped.group(0)
+                # The bridge spins a wait set of its own for the topics; rclpy's executor still serves
+                # the rest of the node: its parameter services, the QoS events (rclpy's warning).
+                answer = ros.node.create_client(GetParameters, "/foxglove_bridge/get_parameters")
+                assert answer.wait_for_service(timeout_sec=10), bridge.describe()
+                values = answer.call_async(GetParameters.Request(names=["batch_wait_s"]))
+                deadline = time.monotonic() + 10
+                while not values.done() and time.monotonic() < deadline:
+                    time.sleep(0.02)
+                assert values.result().values[0].double_value == 0.005, bridge.describe()
+                ros.node.create_publisher(
+                    String, "/mixed", QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+                )
+                bridge.wait_for_line(r"bridging /mixed ", 20)
+                ros.node.create_publisher(
+                    String, "/mixed", QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+                )
+                bridge.wait_for_line(r"topic '/mixed', offering incompatible QoS", 20)
                 with client(free_port) as fox:
                     fox.receive(20, until=lambda: {"/vanishing", "/ship/pose"} <= set(fox.topics()))
                     vanishing = fox.topics()["/vanishing"]["id"]
