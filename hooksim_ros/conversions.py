@@ -1,6 +1,7 @@
 """Every conversion between ROS messages and hooksim_core values, in one place (the nodes hold no others).
 
-- ``hooksim_msgs/SeaState`` <-> :class:`hooksim_core.waves.sea_state.EarthSeaState` (stamped);
+- ``hooksim_msgs/SeaState`` <-> :class:`hooksim_core.waves.sea_state.EarthSeaState` (stamped, with its
+  uncertainty and quality);
 - ``hooksim_msgs/LiftConfig`` <-> :class:`hooksim_core.model.description.LiftConfig`;
 - :class:`hooksim_core.onboard.advisor.Advice` -> ``hooksim_msgs/CapabilityAdvice``;
 - ``geometry_msgs/PoseStamped`` -> the ship yaw (REP-103);
@@ -14,6 +15,7 @@ Stamps: :func:`hooksim_ros.common.stamp_to_s` and :func:`hooksim_ros.common.s_to
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 
@@ -42,14 +44,27 @@ from hooksim_core.model.dynamics import (
 from hooksim_core.onboard.advisor import GO, NO_GO, Advice
 from hooksim_core.onboard.live import ShipKinematics, quaternion_zyx
 from hooksim_core.waves.headings import wrap_pi
-from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.sea_state import QUALITY_OK, EarthSeaState, Uncertainty
 from hooksim_ros.common import s_to_stamp, stamp_to_s
 
 # ------------------------------------------------------------------------------------------ sea state
 
 
+# The message's standard deviations, in the order of Uncertainty's fields.
+SIGMA_FIELDS = (
+    "significant_wave_height_sigma_m",
+    "peak_period_sigma_s",
+    "mean_direction_sigma_rad",
+    "spreading_exponent_sigma",
+    "jonswap_gamma_sigma",
+)
+
+
 def earth_sea_state(msg: SeaStateMsg) -> EarthSeaState:
-    """The sea state of a message, stamped with its header's stamp [s]."""
+    """The sea state of a message, stamped with its header's stamp [s], with its uncertainty (a standard
+    deviation of 0 = not given -> NaN; all 0 -> None) and quality ("" -> ``QUALITY_OK``)."""
+    sigmas = [float(getattr(msg, name)) for name in SIGMA_FIELDS]
+    uncertainty = Uncertainty(*(v if v != 0.0 else math.nan for v in sigmas)) if any(sigmas) else None
     return EarthSeaState(
         hs_m=msg.significant_wave_height_m,
         tp_s=msg.peak_period_s,
@@ -57,11 +72,14 @@ def earth_sea_state(msg: SeaStateMsg) -> EarthSeaState:
         spreading_exponent=msg.spreading_exponent,
         gamma=msg.jonswap_gamma,
         stamp_s=stamp_to_s(msg.header.stamp),
+        uncertainty=uncertainty,
+        quality=msg.quality.strip() or QUALITY_OK,
     )
 
 
 def sea_state_msg(sea: EarthSeaState, stamp_s: float, frame_id: str, source: str) -> SeaStateMsg:
-    """A message of ``sea`` stamped ``stamp_s`` [s] (the direction wrapped to [-pi, pi))."""
+    """A message of ``sea`` stamped ``stamp_s`` [s] (the direction wrapped to [-pi, pi); a standard
+    deviation not given, NaN or no uncertainty at all, as 0)."""
     msg = SeaStateMsg()
     msg.header.stamp = s_to_stamp(stamp_s)
     msg.header.frame_id = frame_id
@@ -71,6 +89,10 @@ def sea_state_msg(sea: EarthSeaState, stamp_s: float, frame_id: str, source: str
     msg.spreading_exponent = float(sea.spreading_exponent)
     msg.jonswap_gamma = float(sea.gamma)
     msg.source = source
+    if sea.uncertainty is not None:
+        for name, value in zip(SIGMA_FIELDS, dataclasses.astuple(sea.uncertainty), strict=True):
+            setattr(msg, name, float(value) if math.isfinite(value) else 0.0)
+    msg.quality = sea.quality
     return msg
 
 

@@ -24,7 +24,13 @@ TYPICAL: dict[str, Any] = {
     "mean_direction_from_rad": -0.75 * math.pi,
     "spreading_exponent": 12.5,
     "jonswap_gamma": 3.3,
-    "source": "wave_radar",
+    "source": "motions",
+    "significant_wave_height_sigma_m": 0.125,
+    "peak_period_sigma_s": 0.4,
+    "mean_direction_sigma_rad": 0.1,
+    "spreading_exponent_sigma": 3.7,
+    "jonswap_gamma_sigma": 0.9,
+    "quality": "misfit",
 }
 # Edges: calm sea, long-crested (large s), Pierson-Moskowitz, negative time, empty and non-ASCII strings.
 EDGE: dict[str, Any] = {
@@ -37,6 +43,12 @@ EDGE: dict[str, Any] = {
     "spreading_exponent": 1000.0,
     "jonswap_gamma": 1.0,
     "source": "scénario Nordsee",
+    "significant_wave_height_sigma_m": 0.0,
+    "peak_period_sigma_s": 0.0,
+    "mean_direction_sigma_rad": 0.0,
+    "spreading_exponent_sigma": 0.0,
+    "jonswap_gamma_sigma": 0.0,
+    "quality": "",
 }
 FLOAT_FIELDS = (
     "significant_wave_height_m",
@@ -44,6 +56,11 @@ FLOAT_FIELDS = (
     "mean_direction_from_rad",
     "spreading_exponent",
     "jonswap_gamma",
+    "significant_wave_height_sigma_m",
+    "peak_period_sigma_s",
+    "mean_direction_sigma_rad",
+    "spreading_exponent_sigma",
+    "jonswap_gamma_sigma",
 )
 
 
@@ -56,7 +73,7 @@ def make_msg(values: dict[str, Any]) -> Any:
     msg.header.frame_id = values["frame_id"]
     for name in FLOAT_FIELDS:
         setattr(msg, name, values[name])
-    msg.source = values["source"]
+    msg.source, msg.quality = values["source"], values["quality"]
     return msg
 
 
@@ -67,6 +84,7 @@ def as_values(msg: Any) -> dict[str, Any]:
         "nanosec": msg.header.stamp.nanosec,
         "frame_id": msg.header.frame_id,
         "source": msg.source,
+        "quality": msg.quality,
     }
     out.update({name: getattr(msg, name) for name in FLOAT_FIELDS})
     return out
@@ -83,6 +101,12 @@ def test_installed_definition_has_the_documented_fields() -> None:
         "spreading_exponent": "double",
         "jonswap_gamma": "double",
         "source": "string",
+        "significant_wave_height_sigma_m": "double",
+        "peak_period_sigma_s": "double",
+        "mean_direction_sigma_rad": "double",
+        "spreading_exponent_sigma": "double",
+        "jonswap_gamma_sigma": "double",
+        "quality": "string",
     }
     assert (SHARE_DIR / "hooksim_msgs" / "msg" / "SeaState.msg").is_file()
 
@@ -105,9 +129,10 @@ msg.header.stamp.sec = values["sec"]
 msg.header.stamp.nanosec = values["nanosec"]
 msg.header.frame_id = values["frame_id"]
 for name in ("significant_wave_height_m", "peak_period_s", "mean_direction_from_rad",
-             "spreading_exponent", "jonswap_gamma"):
+             "spreading_exponent", "jonswap_gamma", "significant_wave_height_sigma_m", "peak_period_sigma_s",
+             "mean_direction_sigma_rad", "spreading_exponent_sigma", "jonswap_gamma_sigma"):
     setattr(msg, name, values[name])
-msg.source = values["source"]
+msg.source, msg.quality = values["source"], values["quality"]
 print("READY", flush=True)
 code, matched, deadline = 3, False, time.monotonic() + 20.0
 try:

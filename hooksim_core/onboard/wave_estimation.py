@@ -50,7 +50,7 @@ from hooksim_core.model.frequency_domain import coupled_response, linearise
 from hooksim_core.onboard.motion_records import MotionRecord, SensorNoise
 from hooksim_core.waves.headings import wrap_pi
 from hooksim_core.waves.linear_response import RESPONSE_CHANNELS, LinearResponse
-from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.sea_state import EarthSeaState, Uncertainty
 from hooksim_core.waves.spectra import (
     GAMMA_RANGE,
     JONSWAP_SIGMA_ABOVE_PEAK,
@@ -170,23 +170,6 @@ class EstimatorSettings:
             )
         if int(self.n_directions) < 8:
             raise InputError(f"estimator setting n_directions = {self.n_directions!r}: must be >= 8")
-
-
-@dataclass(frozen=True)
-class Uncertainty:
-    """One standard deviation of each estimated value (NaN where not estimated).
-
-    Attributes
-    ----------
-    hs_m, tp_s, direction_rad, spreading_exponent, gamma : float
-        [m], [s], [rad], [-], [-].
-    """
-
-    hs_m: float
-    tp_s: float
-    direction_rad: float
-    spreading_exponent: float
-    gamma: float
 
 
 @dataclass(frozen=True, eq=False)

@@ -7,6 +7,9 @@ come FROM); :meth:`EarthSeaState.ship_frame` turns it into the ship-frame
 
 Spreading convention of the message: a cos-2s exponent, 0 or >= ``LONG_CRESTED_SPREADING_EXPONENT`` meaning
 long-crested (the numerics' ``spreading_exponent=None``).
+
+An estimate may carry its :class:`Uncertainty` (one standard deviation per value) and a quality code
+(``QUALITY_OK``, or the estimator's code, e.g. ``"misfit"``: ``hooksim_core.onboard.wave_estimation``).
 """
 
 from __future__ import annotations
@@ -23,6 +26,24 @@ from hooksim_core.waves.seaway import SeaState
 ONBOARD_SPREADING_EXPONENT = 10.0
 ONBOARD_GAMMA = 3.3
 LONG_CRESTED_SPREADING_EXPONENT = 1000.0  # this or larger (or 0): long-crested
+QUALITY_OK = "ok"  # the quality of a sea state fit for a decision (the message's "" means the same)
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """One standard deviation of each estimated value (NaN where not estimated).
+
+    Attributes
+    ----------
+    hs_m, tp_s, direction_rad, spreading_exponent, gamma : float
+        [m], [s], [rad], [-], [-].
+    """
+
+    hs_m: float
+    tp_s: float
+    direction_rad: float
+    spreading_exponent: float
+    gamma: float
 
 
 @dataclass(frozen=True)
@@ -46,6 +67,10 @@ class EarthSeaState:
         JONSWAP peak enhancement [-], in [1, 10].
     stamp_s : float
         Time at which the sea state holds [s] (an estimate's stamp); NaN when not stamped.
+    uncertainty : Uncertainty or None
+        The estimate's standard deviations; None when not given (a radar or scenario that states none).
+    quality : str
+        ``QUALITY_OK``, or the estimator's quality code (e.g. "misfit": not fit for a decision).
     """
 
     hs_m: float
@@ -54,6 +79,8 @@ class EarthSeaState:
     spreading_exponent: float = ONBOARD_SPREADING_EXPONENT
     gamma: float = ONBOARD_GAMMA
     stamp_s: float = math.nan
+    uncertainty: Uncertainty | None = None
+    quality: str = QUALITY_OK
 
     def ship_frame(self, ship_yaw_rad: float) -> SeaState | None:
         """The ship-frame sea state for a ship with mean yaw ``ship_yaw_rad`` (ENU) [rad], or None in calm

@@ -37,3 +37,20 @@ float64 jonswap_gamma
 
 # Where this sea state comes from, e.g. "wave_radar", "simulator", "scenario".
 string source
+
+# One standard deviation of each estimated value, from an estimator that states its uncertainty (the wave
+# estimator from the ship's motions, source "motions"): Hs [m], Tp [s], mean direction [rad], spreading
+# exponent [-], gamma [-]. >= 0. 0 = not given (a wave radar or a scenario that states none, the simulator's
+# true sea state): the value is taken as it is. Never NaN, like every float field here.
+float64 significant_wave_height_sigma_m
+float64 peak_period_sigma_s
+float64 mean_direction_sigma_rad
+float64 spreading_exponent_sigma
+float64 jonswap_gamma_sigma
+
+# Quality of the estimate: "" or "ok" = fine. Otherwise the estimator's quality code: "misfit" = the values
+# are given but the fitted sea does not explain what was measured (not fit for a decision: the advisor says
+# UNKNOWN). The other codes ("too_short", "too_calm", "gaps", ...) name why an estimator refused; it
+# publishes no SeaState then (only /diagnostics), but a receiver treats any code other than "" and "ok" as
+# not usable.
+string quality
