@@ -1,8 +1,12 @@
 """The MCAP player: publishes the messages of a bag with their recorded timing.
 
 - Messages go out in log-time order, each at ``(log_time - first log_time) / rate`` after the start,
-  as the CDR bytes recorded (never deserialized): any type works that is installed here (the
-  publisher needs its type support). A type that is not installed is skipped with one warning naming it.
+  as the CDR bytes recorded: any type works that is installed here (the publisher needs its type
+  support). A type that is not installed is skipped with one warning naming it. A topic whose recorded
+  schema defines other fields than the installed type (a bag recorded before the message changed, e.g. a
+  SeaState without its standard deviations) is converted: each message decoded with the bag's schema
+  (``mcap_ros2``), copied field by field into the installed type (new fields keep their defaults, removed
+  ones are dropped) and published as that; one line says which topics.
 - QoS per topic: the recorded ``offered_qos_profiles`` (reliability, durability, deadline, lifespan,
   liveliness) when all recorded publishers agreed on them; history keep-last with the recorded depth
   when there was one (DDS discovery usually reports none), else ``qos_depth``. Without recorded QoS:
@@ -32,7 +36,13 @@ from hooksim_ros.bag.layout import MESSAGE_ENCODING, NS_PER_S
 from hooksim_ros.bag.qos import INFINITE_DURATION_NS, duration_from_yaml
 from hooksim_ros.bag.reader import BagFile, BagMessage, open_bag
 from hooksim_ros.bag.recorder import CLOCK_TOPIC, normalize_topic
-from hooksim_ros.bag.schema import MessageTypeError, import_message_class
+from hooksim_ros.bag.schema import (
+    MessageTypeError,
+    import_message_class,
+    rewrite_ros2msg,
+    ros2msg_definition,
+    same_fields,
+)
 
 DEFAULT_QOS_DEPTH = 100
 _COMPATIBILITY_KEYS = ("reliability", "durability", "deadline", "liveliness", "liveliness_lease_duration")
@@ -87,6 +97,54 @@ def qos_from_rosbag2(
     )
 
 
+def _message_class_of(slot: Any) -> Any:
+    """The message class of a rosidl slot type (a NamespacedType), else None."""
+    namespaces = getattr(slot, "namespaces", None)
+    return import_message_class("/".join([*namespaces, slot.name])) if namespaces else None
+
+
+def copy_fields(source: Any, target: Any) -> Any:
+    """``target`` (an rclpy message) with every field that ``source`` (a decoded message of another
+    definition of the same type) has under the same name and a fitting type; the others as they were."""
+    for (name, _), slot in zip(target.get_fields_and_field_types().items(), target.SLOT_TYPES, strict=True):
+        if not hasattr(source, name):
+            continue
+        value = getattr(source, name)
+        element = _message_class_of(getattr(slot, "value_type", None))
+        try:
+            if _message_class_of(slot) is not None:
+                copy_fields(value, getattr(target, name))
+            elif element is not None:
+                setattr(target, name, [copy_fields(v, element()) for v in value])
+            else:
+                setattr(target, name, value)
+        except (AssertionError, TypeError, ValueError, AttributeError):
+            pass  # the field's type changed: it keeps its default
+    return target
+
+
+def recorded_converter(bag: BagFile, channel_id: int, msg_class: Any) -> Callable[[bytes], Any] | None:
+    """None when the channel's recorded schema defines the installed type's fields; else a function from a
+    recorded message's CDR bytes to an installed-type message (module docstring)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    record = bag.state.channels.get(channel_id)
+    schema = bag.state.schemas.get(record.schema_id) if record is not None else None
+    if schema is None:
+        return None
+    try:
+        text = schema.data.decode("utf-8")
+        installed = ros2msg_definition(schema.name)
+    except (UnicodeDecodeError, MessageTypeError):
+        return None
+    if same_fields(rewrite_ros2msg(schema.name, text) or text, installed):
+        return None
+    decode = DecoderFactory().decoder_for(MESSAGE_ENCODING, schema)
+    if decode is None:
+        return None
+    return lambda data: copy_fields(decode(data), msg_class())
+
+
 def parse_remaps(items: Iterable[str]) -> dict[str, str]:
     """``["OLD:=NEW", ...]`` -> {"/OLD": "/NEW"}; PlayerError for a malformed item."""
     remap: dict[str, str] = {}
@@ -123,6 +181,7 @@ class PlayerNode(Node):
                 self._log(f"hooksim replay: warning: not in the bag: {', '.join(missing)}")
         self.publishers_by_channel: dict[int, Any] = {}
         self.published_topic: dict[int, str] = {}
+        self.converters: dict[int, Callable[[bytes], Any]] = {}  # channels recorded with another definition
         skipped_types: dict[str, list[str]] = {}
         for channel in bag.channels.values():
             if wanted is not None and channel.topic not in wanted:
@@ -148,6 +207,15 @@ class PlayerNode(Node):
             qos = qos_from_rosbag2(channel.offered_qos_profiles, qos_depth, warn)
             self.publishers_by_channel[channel.id] = self.create_publisher(msg_class, name, qos)
             self.published_topic[channel.id] = name
+            converter = recorded_converter(bag, channel.id, msg_class)
+            if converter is not None:
+                self.converters[channel.id] = converter
+        if self.converters:
+            converted = sorted({self.published_topic[c] for c in self.converters})
+            self._log(
+                "hooksim replay: recorded with an older definition of their type, converted to the installed "
+                f"one (new fields at their defaults): {', '.join(converted)}"
+            )
         for type_name, names in sorted(skipped_types.items()):
             self._log(
                 f"hooksim replay: warning: message type {type_name} is not installed; "
@@ -164,7 +232,8 @@ class PlayerNode(Node):
         publisher = self.publishers_by_channel.get(message.channel.id)
         if publisher is None:
             return False
-        publisher.publish(message.data)
+        convert = self.converters.get(message.channel.id)
+        publisher.publish(message.data if convert is None else convert(message.data))
         return True
 
     def publish_clock(self, time_ns: int) -> None:

@@ -211,6 +211,19 @@ def rewrite_ros2msg(type_name: str, text: str) -> str | None:
     return None
 
 
+def _field_lines(text: str) -> list[str]:
+    """The definition lines of a ros2msg text without comments, blank lines and spacing differences."""
+    lines = (" ".join(line.split("#", 1)[0].split()) for line in text.splitlines())
+    return [line for line in lines if line]
+
+
+def same_fields(recorded: str, installed: str) -> bool:
+    """True when two ros2msg schema texts define the same fields, constants and dependencies (comments and
+    spacing aside, both in the same layout: :func:`rewrite_ros2msg`): messages recorded with ``recorded``
+    then decode with the ``installed`` type as they are."""
+    return _field_lines(recorded) == _field_lines(installed)
+
+
 @functools.cache
 def installed_type_hash(type_name: str) -> str | None:
     """The RIHS01 type hash (``RIHS01_<64 hex>``) from the installed ``<Type>.json``, or None.
