@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 
-COMMAND_MODULES: tuple[str, ...] = ("bag", "suite")
+COMMAND_MODULES: tuple[str, ...] = ("bag", "estimate", "suite")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
