@@ -128,6 +128,9 @@ def spin_draining(
 
 def _wait(context: Any, subscriptions: list[Subscription], timeout_s: float) -> None:
     """Block until a message is waiting on one of ``subscriptions`` or ``timeout_s`` [s] has passed."""
+    if not subscriptions:  # nothing subscribed yet (rcl refuses an empty wait set)
+        time.sleep(max(timeout_s, 0.0))
+        return
     with contextlib.ExitStack() as stack:
         handles = [s.handle for s in subscriptions]
         for handle in handles:

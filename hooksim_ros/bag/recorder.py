@@ -6,10 +6,12 @@
 - Subscriptions are raw (the CDR bytes as they came over DDS, never deserialized) with the QoS adapted to
   the publishers like rosbag2 does: reliable if every publisher is reliable, else best effort;
   transient-local if every publisher is, else volatile; keep-last ``qos_depth``.
-- The callback of a subscription also takes every further message already waiting on any recorded topic,
-  so one executor wake-up writes everything that has arrived (rclpy's executor costs about 150 us a
-  wake-up; this is what lets the recorder keep up with fast publishers). After a wake-up that found only
-  a few messages the recorder pauses ``batch_wait_s`` (5 ms) so that the next one finds more.
+- The recorded topics (and ``/clock``) are drained through a wait set of the recorder's own
+  (:func:`hooksim_ros.draining.spin_draining`): each wake-up writes everything waiting on every topic (rclpy's
+  executor would rebuild its wait set, some 0.4 ms, for each message; this is what lets the recorder keep up
+  with fast publishers). After a wake-up that found only a few messages the recorder pauses
+  ``batch_wait_s`` (5 ms) so that the next one finds more. The executor runs the timers (discovery,
+  flushes) every 0.1 s.
 - Timestamps [ns]: log time = receive time. ``time_source="wall"``: the middleware's receive time (Unix
   epoch). ``"sim"``: the latest ``/clock`` value (messages that arrive before the first ``/clock`` message
   are logged at its time). ``"auto"`` (default) decides at the first message: sim if ``/clock`` has a
@@ -52,11 +54,11 @@ from hooksim_ros.bag.schema import (
     ros2msg_definition,
 )
 from hooksim_ros.bag.writer import BagWriter
+from hooksim_ros.draining import DrainedGroup, drained_subscription, spin_draining, take_waiting
 
 TIME_SOURCES = ("auto", "wall", "sim")
 CLOCK_TOPIC = "/clock"
 DEFAULT_QOS_DEPTH = 1000
-DRAIN_LIMIT = 10_000  # messages taken in one callback at most, so that one busy topic cannot starve others
 
 _STAMP_LE = struct.Struct("<iI")
 _STAMP_BE = struct.Struct(">iI")
@@ -119,20 +121,6 @@ def header_stamp_ns(data: bytes) -> int | None:
     return stamp or None
 
 
-def take_waiting(subscription: Any, raw: bool, limit: int = DRAIN_LIMIT) -> list[tuple[Any, Any]]:
-    """Take up to ``limit`` messages already waiting on an rclpy subscription, without the executor:
-    (message, or its CDR bytes with ``raw``; the MessageInfo dict) each. One executor wake-up costs about
-    150 us, so a node that takes everything waiting when it is woken keeps up with many more messages."""
-    taken: list[tuple[Any, Any]] = []
-    with subscription.handle:
-        for _ in range(limit):
-            item = subscription.handle.take_message(subscription.msg_type, raw)
-            if item is None:
-                break
-            taken.append(item)
-    return taken
-
-
 def normalize_topic(name: str) -> str:
     name = name.strip()
     return name if name.startswith("/") else "/" + name
@@ -176,15 +164,18 @@ class RecorderNode(Node):
         self._clock_value_ns: list[int] = []
         self._pending: list[tuple[int, bytes, int | None]] = []  # sim mode, before the first /clock
         self.messages_taken = 0
+        self.drained = DrainedGroup()  # /clock and the recorded topics: taken by spin_draining
         self._clock_sub = None
         if time_source in ("auto", "sim"):
             from rosgraph_msgs.msg import Clock
 
-            self._clock_sub = self.create_subscription(
+            self._clock_sub = drained_subscription(
+                self,
+                self.drained,
                 Clock,
                 CLOCK_TOPIC,
-                self._on_clock,  # type: ignore[arg-type]  # two arguments: rclpy adds the MessageInfo
                 QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT),
+                raw=False,
             )
         self.create_timer(discovery_period_s, self.discover)
         self.create_timer(flush_interval_s, self.writer.flush)
@@ -244,26 +235,22 @@ class RecorderNode(Node):
         )
         stamped = header_is_first_field(msg_class)
         is_clock = topic == CLOCK_TOPIC
-
-        def on_message(data: bytes, info: Mapping[str, Any]) -> None:
-            self._take_clocks()  # first, so that every message finds the /clock received before it
-            self._store(channel_id, data, info, stamped, is_clock)
-            self._take_all()
-
-        subscription = self.create_subscription(
-            msg_class,
-            topic,
-            on_message,  # type: ignore[arg-type]  # two arguments: rclpy adds the MessageInfo
-            subscription_qos(offered, self._depth),
-            raw=True,
+        subscription = drained_subscription(
+            self, self.drained, msg_class, topic, subscription_qos(offered, self._depth), raw=True
         )
         self._recorded[topic] = subscription
         self._sources.append((subscription, channel_id, stamped, is_clock))
         self._log(f"hooksim record: recording {topic} [{type_name}]")
 
+    def drain(self) -> int:
+        """Take what is waiting on /clock (first, so that every message finds the /clock received before
+        it), then write what is waiting on every recorded topic. Returns how many messages were written."""
+        before = self.messages_taken
+        self._take_clocks()
+        self._take_all()
+        return self.messages_taken - before
+
     def _take_all(self) -> None:
-        """Take every message waiting on any recorded topic (see the module docstring): one executor
-        wake-up then writes all that has arrived, whichever subscription woke it."""
         for subscription, channel_id, stamped, is_clock in self._sources:
             for data, info in take_waiting(subscription, raw=True):
                 self._store(channel_id, data, info, stamped, is_clock)
@@ -284,7 +271,6 @@ class RecorderNode(Node):
                 self.writer.write(channel_id, data, self._clock_value_ns[0], stamp)
 
     def _take_clocks(self) -> None:
-        """Take the /clock messages that are waiting (the executor may not have got to them yet)."""
         subscription = self._clock_sub
         if subscription is None or self._mode == "wall":
             return
@@ -377,7 +363,6 @@ def record(
     nodes of its own (pass ``stop_event`` and ``handle_signals=False`` there).
     """
     from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
 
     topics = [t for t in (topics or []) if t.strip()]
@@ -398,7 +383,7 @@ def record(
             signal.signal(sig, handler)
         raise
     context = Context()
-    node = executor = None
+    node = None
     started = time.monotonic()
     try:
         rclpy.init(context=context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
@@ -413,22 +398,17 @@ def record(
             context=context,
             log=say,
         )
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
         chosen = "all topics" if all_topics else ", ".join(sorted(normalize_topic(t) for t in topics))
         say(f"hooksim record: writing {writer.path} ({chosen}); Ctrl-C to stop")
-        deadline = None if duration_s is None else started + duration_s
-        gather = max(1, qos_depth // 4)
-        while not stop.is_set() and context.ok():
-            timeout = 0.1 if deadline is None else min(0.1, deadline - time.monotonic())
-            if timeout <= 0:
-                break
-            before = node.messages_taken
-            executor.spin_once(timeout_sec=timeout)
-            if 0 < node.messages_taken - before < gather:
-                # A trickle: let messages gather in the subscriptions' queues for a moment, so that one
-                # executor wake-up (the costly part) takes many of them.
-                time.sleep(batch_wait_s)
+        spin_draining(
+            node,
+            node.drained,
+            node.drain,
+            batch_wait_s=batch_wait_s,
+            gather=max(1, qos_depth // 4),  # a pause cannot overflow a queue of qos_depth
+            until=stop.is_set,
+            deadline=None if duration_s is None else started + duration_s,
+        )
     finally:
         try:
             if node is not None:
@@ -439,8 +419,6 @@ def record(
             else:
                 writer.finish()
         finally:
-            if executor is not None:
-                executor.shutdown(timeout_sec=1.0)
             if node is not None:
                 node.destroy_node()
             context.try_shutdown()
