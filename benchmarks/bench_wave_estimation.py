@@ -7,6 +7,10 @@ pitch, constant roll/pitch biases), and the estimator is run on each with its de
 of the records are ``--seed-base`` + k: the settings were tuned on seeds 1000+ (``--seed-base 1000``), the
 reported figures use the default seeds 1 .. n, which the tuning never saw.
 
+Bimodal seas: a wind sea (Hs 2 m, Tp 8 s, s 5) with a swell (Hs 1 or 2 m, Tp 14 s, s 25) from 60, 120 or
+180 deg away, at six headings, the load hanging: the combined Hs and each system's direction where its
+energy is at least a third of the total (the targets: 15 % median, 30 deg).
+
 Reported (text, and JSON with --json): per group (unimodal beam to quartering; head and following seas
 separately) the median and 90th percentile of |dHs|/Hs, |dTp|/Tp and |direction error|, the share of cases
 refused or flagged, the coverage of the stated uncertainty (how often the truth lies within +-1 and +-2
@@ -30,7 +34,7 @@ import numpy as np
 
 from hooksim_core.case_study import load_descriptions
 from hooksim_core.onboard.motion_records import simulated_motions
-from hooksim_core.onboard.wave_estimation import EstimatorSettings, estimate_sea_state
+from hooksim_core.onboard.wave_estimation import EstimatorSettings, WaveEstimate, estimate_sea_state
 from hooksim_core.waves.headings import ship_yaw_for_encounter_angle, wrap_pi
 from hooksim_core.waves.linear_response import FrequencyRangeWarning
 from hooksim_core.waves.sea_state import EarthSeaState
@@ -43,6 +47,12 @@ FULL = {
     "spreading": (2.0, 5.0, 15.0),
 }
 QUICK = {"hs_m": (2.0,), "tp_s": (8.0, 12.0), "mu_deg": (0, 60, 90, 150, 180, 240), "spreading": (5.0,)}
+BIMODAL = {
+    "swell_hs_m": (1.0, 2.0),
+    "swell_offset_deg": (60.0, 120.0, 180.0),
+    "mu_deg": (0, 60, 90, 150, 180, 240),
+}
+BIMODAL_QUICK = {"swell_hs_m": (1.5,), "swell_offset_deg": (90.0, 180.0), "mu_deg": (60, 150)}
 
 
 def sector(mu_deg: float) -> str:
@@ -67,12 +77,28 @@ class Case:
     z_tp: float = math.nan
     z_dir: float = math.nan
     quality: str = ""
+    misfit: float = math.nan
+    n_systems: int = 0
     cpu_s: float = math.nan
+
+
+WIND_SEA_FROM = math.radians(
+    -135.0
+)  # ENU "from": waves from the South-West; the ship turns to meet them at mu
+
+
+def _estimate(model, response, settings, record, case: Case) -> WaveEstimate:
+    start = time.process_time()
+    estimate = estimate_sea_state(record, model, response, settings)
+    case.cpu_s = time.process_time() - start
+    case.quality, case.misfit, case.n_systems = estimate.quality, estimate.misfit, len(estimate.systems)
+    return estimate
 
 
 def run(
     matrix: dict, n_seeds: int, seed_base: int, loads: tuple[bool, ...], settings: EstimatorSettings
 ) -> tuple[list[Case], float]:
+    """The unimodal matrix: every (Hs, Tp, mu, s) with and without the load."""
     vessel_data, lift = load_descriptions(None, None)
     response = vessel_data.linear_response()
     cases: list[Case] = []
@@ -80,30 +106,67 @@ def run(
     for load in loads:
         model = vessel_data.model(lift if load else lift.without_load())
         for hs, tp, mu_deg, s in itertools.product(*matrix.values()):
-            # Waves from the South-West (ENU 225 deg), the ship turned to meet them at mu.
-            direction = math.radians(-135.0)
-            truth = EarthSeaState(hs, tp, direction, s, 3.3)
-            yaw = ship_yaw_for_encounter_angle(direction, math.radians(mu_deg))
+            truth = EarthSeaState(hs, tp, WIND_SEA_FROM, s, 3.3)
+            yaw = ship_yaw_for_encounter_angle(WIND_SEA_FROM, math.radians(mu_deg))
             start = time.process_time()
             records = simulated_motions(
                 model, response, truth, yaw, WINDOW_S, [seed_base + k for k in range(n_seeds)]
             )
             sim_cpu += time.process_time() - start
             for record in records:
-                start = time.process_time()
-                estimate = estimate_sea_state(record, model, response, settings)
-                case = Case(sector(mu_deg), load, truth, quality=estimate.quality)
-                case.cpu_s = time.process_time() - start
+                case = Case(sector(mu_deg), load, truth)
+                estimate = _estimate(model, response, settings, record, case)
                 if estimate.sea_state is not None and estimate.uncertainty is not None:
                     e, u = estimate.sea_state, estimate.uncertainty
                     case.hs_m, case.tp_s = e.hs_m, e.tp_s
-                    error = math.degrees(wrap_pi(e.direction_from_rad - direction))
+                    error = math.degrees(wrap_pi(e.direction_from_rad - WIND_SEA_FROM))
                     case.direction_error_deg = error
                     case.z_hs = (e.hs_m - hs) / u.hs_m
                     case.z_tp = (e.tp_s - tp) / u.tp_s
                     case.z_dir = math.radians(error) / u.direction_rad
                 cases.append(case)
     return cases, sim_cpu
+
+
+def run_bimodal(matrix: dict, n_seeds: int, seed_base: int, settings: EstimatorSettings) -> dict:
+    """Wind sea (Hs 2 m, Tp 8 s, s 5) and swell (Tp 14 s, s 25) from another direction, the load hanging:
+    the combined Hs, and each system's direction where its energy is at least a third of the total."""
+    vessel_data, lift = load_descriptions(None, None)
+    response = vessel_data.linear_response()
+    model = vessel_data.model(lift)
+    hs_errors, direction_errors, two_found, n = [], [], 0, 0
+    for swell_hs, offset_deg, mu_deg in itertools.product(*matrix.values()):
+        wind = EarthSeaState(2.0, 8.0, WIND_SEA_FROM, 5.0, 3.3)
+        swell = EarthSeaState(swell_hs, 14.0, wrap_pi(WIND_SEA_FROM + math.radians(offset_deg)), 25.0, 3.3)
+        total = math.hypot(wind.hs_m, swell.hs_m)
+        yaw = ship_yaw_for_encounter_angle(WIND_SEA_FROM, math.radians(mu_deg))
+        seeds = [seed_base + k for k in range(n_seeds)]
+        for record in simulated_motions(model, response, [wind, swell], yaw, WINDOW_S, seeds):
+            n += 1
+            estimate = _estimate(model, response, settings, record, Case("bimodal", True, wind))
+            if estimate.sea_state is None:
+                continue
+            hs_errors.append(abs(estimate.sea_state.hs_m - total) / total)
+            two_found += len(estimate.systems) == 2
+            for truth in (wind, swell):
+                if truth.hs_m**2 < total**2 / 3.0:
+                    continue
+                # the fitted system nearest in period stands for this one
+                fitted = min(estimate.systems, key=lambda k: abs(math.log(k.sea_state.tp_s / truth.tp_s)))
+                error = wrap_pi(fitted.sea_state.direction_from_rad - truth.direction_from_rad)
+                direction_errors.append(abs(math.degrees(error)))
+    return {
+        "cases": n,
+        "two_systems_found": two_found,
+        "combined_hs_rel": _percentiles(hs_errors),
+        "system_direction_deg": _percentiles(direction_errors),
+    }
+
+
+def _percentiles(values: list[float]) -> dict:
+    if not values:
+        return {"median": math.nan, "p90": math.nan}
+    return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90))}
 
 
 def summary(cases: list[Case]) -> dict:
@@ -118,12 +181,19 @@ def summary(cases: list[Case]) -> dict:
     for name, values in (("hs_rel", hs), ("tp_rel", tp), ("direction_deg", direction)):
         out[name] = {"median": float(np.median(values)), "p90": float(np.percentile(values, 90))}
     out["hs_bias_rel"] = float(np.median([(c.hs_m - c.truth.hs_m) / c.truth.hs_m for c in done]))
+    out["misfit"] = {
+        "median": float(np.median([c.misfit for c in done])),
+        "p95": float(np.percentile([c.misfit for c in done], 95)),
+    }
+    out["two_systems_found"] = sum(c.n_systems == 2 for c in done)
     z = np.abs(np.array([[c.z_hs, c.z_tp, c.z_dir] for c in done]))
     for k, name in enumerate(("hs", "tp", "direction")):
         finite = z[np.isfinite(z[:, k]), k]
         out[f"coverage_{name}"] = {
             "1sigma": float(np.mean(finite <= 1.0)) if finite.size else math.nan,
             "2sigma": float(np.mean(finite <= 2.0)) if finite.size else math.nan,
+            # the factor on sigma that would make +-2 sigma cover 95 % of these cases
+            "inflation_for_95": float(np.percentile(finite, 95) / 2.0) if finite.size else math.nan,
         }
     return out
 
@@ -161,6 +231,9 @@ def main() -> None:
             chosen = [c for c in cases if c.group == group and c.load == load]
             if chosen:
                 result[f"{group} {'with' if load else 'without'} load"] = summary(chosen)
+    result["bimodal"] = run_bimodal(
+        BIMODAL_QUICK if args.quick else BIMODAL, args.seeds, args.seed_base, settings
+    )
     cpu = np.array([c.cpu_s for c in cases])
     result["estimate_cpu_s"] = {"median": float(np.median(cpu)), "p90": float(np.percentile(cpu, 90))}
     result["simulation_cpu_s_per_window"] = sim_cpu / len(cases)
@@ -169,7 +242,7 @@ def main() -> None:
         print(json.dumps(result, indent=2))
         return
     for key, value in result.items():
-        if isinstance(value, dict) and "cases" in value:
+        if isinstance(value, dict) and "estimated" in value:
             print(f"{key}: {value['estimated']}/{value['cases']} estimated, {value['not_ok']} not ok")
             if "hs_rel" in value:
                 for name in ("hs_rel", "tp_rel", "direction_deg"):

@@ -226,3 +226,28 @@ def test_a_few_nan_samples_and_repeated_stamps_are_dropped_and_the_rest_estimate
     estimate = estimate_sea_state(_with(record, heave_m=heave, time_s=t), model, response)
     assert estimate.usable, estimate.reason
     assert estimate.sea_state.hs_m == pytest.approx(2.0, rel=0.15)
+
+
+def test_a_wind_sea_and_a_swell_are_told_apart(ship):
+    """A wind sea from the South-West and a swell from the West: one system does not explain the spectra,
+    two do, each within 30 deg and 15 % of its own."""
+    vessel_data, lift, response = ship
+    model = vessel_data.model(lift)
+    wind = EarthSeaState(2.0, 8.0, FROM_SOUTH_WEST, 5.0, 3.3)
+    swell = EarthSeaState(1.5, 14.0, math.pi, 25.0, 3.3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrequencyRangeWarning)  # the 8 s wind sea reaches past 2 rad/s
+        (record,) = simulated_motions(model, response, [wind, swell], 0.0, 1200.0, [2])
+    estimate = estimate_sea_state(record, model, response)
+    assert estimate.usable, estimate.reason
+    assert len(estimate.systems) == 2, estimate.reason
+    assert estimate.reason.startswith("two systems")
+    found_wind, found_swell = estimate.systems  # the more energetic first
+    for found, truth in ((found_wind, wind), (found_swell, swell)):
+        assert found.sea_state.tp_s == pytest.approx(truth.tp_s, rel=0.08)
+        assert found.sea_state.hs_m == pytest.approx(truth.hs_m, rel=0.15)
+        assert (
+            abs(math.degrees(wrap_pi(found.sea_state.direction_from_rad - truth.direction_from_rad))) < 30.0
+        )
+    assert estimate.sea_state.hs_m == pytest.approx(math.hypot(2.0, 1.5), rel=0.10)
+    assert estimate.sea_state.tp_s == found_wind.sea_state.tp_s

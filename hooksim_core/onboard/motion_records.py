@@ -38,7 +38,7 @@ from hooksim_core.model.linear import static_equilibrium
 from hooksim_core.waves.linear_response import LinearResponse
 from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_core.waves.seaway import TimeGrid
-from hooksim_core.waves.synthesis import BatchSynthesis
+from hooksim_core.waves.synthesis import BatchSynthesis, inputs_from_signals
 
 MOTION_COLUMNS = ("time_s", "heave_m", "roll_rad", "pitch_rad", "yaw_rad")
 # Energy fraction of the spectrum left out of simulated motions.  Far below the analyses' DEFAULT_TAIL: a
@@ -46,6 +46,7 @@ MOTION_COLUMNS = ("time_s", "heave_m", "roll_rad", "pitch_rad", "yaw_rad")
 # into several per cent of the roll variance, and an estimator validated on motions without it would learn
 # the synthesis's cut instead of the sea.
 MOTION_TAIL = 1e-7
+SYSTEM_SEED_STEP = 100_003  # the k-th wave system of a record draws from seed + k * this
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,7 +124,7 @@ NO_NOISE = SensorNoise(0.0, 0.0, 0.0, 0.0, 0.0)
 def simulated_motions(
     model: CoupledModel,
     response: LinearResponse,
-    sea_state: EarthSeaState,
+    sea_state: EarthSeaState | Sequence[EarthSeaState],
     ship_yaw_rad: float,
     duration_s: float,
     seeds: Sequence[int],
@@ -132,29 +133,36 @@ def simulated_motions(
     warmup_s: float = 900.0,
     noise_seed: int = 0,
 ) -> list[MotionRecord]:
-    """MRU records of the ship in ``sea_state``, one per seed: heave and pitch from the linear response,
-    roll from the coupled (nonlinear) ship-and-load integration, yaw = ``ship_yaw_rad`` [rad] plus the yaw
-    motion, sampled every ``dt_s`` [s] for ``duration_s`` [s] after a ``warmup_s`` start from rest.
+    """MRU records of the ship in ``sea_state`` (one, or several systems, e.g. a wind sea and a swell, whose
+    waves add), one record per seed: heave and pitch from the linear response, roll from the coupled
+    (nonlinear) ship-and-load integration, yaw = ``ship_yaw_rad`` [rad] plus the yaw motion, sampled every
+    ``dt_s`` [s] for ``duration_s`` [s] after a ``warmup_s`` start from rest (long: a lightly damped roll
+    takes minutes to forget its start).
 
     All seeds are integrated together (one batch).  ``noise`` is added with its own random stream
     (``noise_seed`` and the seed).
     """
-    sea = sea_state.ship_frame(ship_yaw_rad)
-    if sea is None:
-        raise InputError("simulated motions need waves: Hs must be > 0 m")
+    systems = [sea_state] if isinstance(sea_state, EarthSeaState) else list(sea_state)
+    seas = [sea for sea in (system.ship_frame(ship_yaw_rad) for system in systems) if sea is not None]
+    if not seas:
+        raise InputError("simulated motions need waves: some Hs must be > 0 m")
     warm_steps = math.ceil(warmup_s / dt_s)
     keep_steps = max(1, int(round(duration_s / dt_s)))
     grid = TimeGrid.for_duration((warm_steps + keep_steps) * dt_s, dt_s)
     realisations = [int(s) for s in seeds]
-    # One realisation per seed of the synthesis (the seed is the synthesis seed, realisation 0).
-    series = np.concatenate(
-        [
+    length = model.vessel.length_pp_m
+    per_seed = []
+    for seed in realisations:
+        # The systems' linear signals add (the equivalent wave's too, before it becomes a height and a crest).
+        signals = sum(
             BatchSynthesis(
-                response, sea, model.vessel.length_pp_m, seed, grid, tail=MOTION_TAIL
-            ).channel_series([0])
-            for seed in realisations
-        ]
-    )
+                response, sea, length, seed + SYSTEM_SEED_STEP * k, grid, tail=MOTION_TAIL
+            ).signals([0])
+            for k, sea in enumerate(seas)
+        )
+        inputs, _ = inputs_from_signals(np.asarray(signals), length, elevation=False)
+        per_seed.append(inputs[:, :, 0].T)
+    series = np.ascontiguousarray(np.stack(per_seed))
     rows = np.arange(len(realisations))
     y0 = np.zeros(6)
     y0[:3] = static_equilibrium(model)

@@ -33,6 +33,7 @@ amplitude, roll and pitch per unit wave slope).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -76,6 +77,8 @@ MISFIT = "misfit"  # flagged: the fitted sea does not explain the measured spect
 QUALITIES = (OK, TOO_SHORT, GAPS, STAMPS, MISSING, SATURATED, YAW_TURN, TOO_CALM, MISFIT)
 
 PARAMETER_NAMES = ("hs_m", "tp_s", "direction_from_rad", "spreading_exponent", "gamma")
+N_VARIABLES = len(PARAMETER_NAMES)  # fitted per wave system: ln Hs, ln Tp, direction, ln s, gamma
+MIN_SYSTEM_ENERGY = 0.1  # a second system's m0 at least this fraction [-] of the first's
 _BOUNDS = (
     (math.log(0.02), math.log(25.0)),  # ln Hs [m]
     (math.log(2.5), math.log(25.0)),  # ln Tp [s]
@@ -131,6 +134,8 @@ class EstimatorSettings:
         likelihood then trades it for a lower Hs (1e-3 already costs a few per cent).
     max_misfit : float
         Mean deviance per bin and channel above which an estimate is flagged MISFIT [-].
+    bimodal_misfit : float
+        Mean deviance of the one-system fit above which two systems are tried [-].
     uncertainty_inflation : float
         Factor on the curvature's standard deviations [-].
     calm_noise_ratio : float
@@ -152,6 +157,7 @@ class EstimatorSettings:
     noise: SensorNoise = field(default_factory=SensorNoise)
     unmodelled_fraction: float = 1e-4
     max_misfit: float = 3.0
+    bimodal_misfit: float = 0.5
     uncertainty_inflation: float = 1.0
     calm_noise_ratio: float = 4.0
 
@@ -170,6 +176,14 @@ class EstimatorSettings:
             )
         if int(self.n_directions) < 8:
             raise InputError(f"estimator setting n_directions = {self.n_directions!r}: must be >= 8")
+
+
+@dataclass(frozen=True)
+class WaveSystem:
+    """One fitted wave system (a wind sea or a swell) and its standard deviations."""
+
+    sea_state: EarthSeaState
+    uncertainty: Uncertainty
 
 
 @dataclass(frozen=True, eq=False)
@@ -206,6 +220,10 @@ class WaveEstimate:
     misfit : float
         Mean deviance per bin and channel [-] (NaN when refused).
     spectra : FittedSpectra or None
+    systems : tuple of WaveSystem
+        The fitted systems, the more energetic first: one, or two (wind sea and swell) when one does not
+        explain the spectra (module docstring).  ``sea_state`` is their combination: the total Hs with the
+        first system's period and direction.
     """
 
     quality: str
@@ -215,6 +233,7 @@ class WaveEstimate:
     mean_yaw_rad: float = math.nan
     misfit: float = math.nan
     spectra: FittedSpectra | None = None
+    systems: tuple[WaveSystem, ...] = ()
 
     @property
     def usable(self) -> bool:
@@ -581,27 +600,40 @@ class _Problem:
     mean_yaw_rad: float
 
     def parts(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """The model's parts (n_b, 9) at the fitted variables ``x``, scaled."""
+        """The model's parts (n_b, 9) at the fitted variables ``x`` (5 per wave system), scaled: the sum of
+        the systems' cross-spectra and the floor."""
+        x = np.asarray(x, dtype=np.float64)
+        total = np.zeros_like(self.measured)
         out = np.empty_like(self.measured)
         gamma_grid, gamma_norm = _normalisation_table()
-        _model_parts(
-            np.asarray(x, dtype=np.float64), self.omega_fine, gamma_grid, gamma_norm, self.products,
-            self.encounter_rad, self.mean_yaw_rad, self.row, self.n_sub, self.floor,
-            np.empty((self.omega_fine.size, N_PARTS)), np.empty(self.encounter_rad.size), out,
-        )  # fmt: skip
-        return out
+        fine, spread = np.empty((self.omega_fine.size, N_PARTS)), np.empty(self.encounter_rad.size)
+        for k in range(x.size // N_VARIABLES):
+            floor = self.floor if k == 0 else np.zeros(N_CHANNELS)
+            _model_parts(
+                x[N_VARIABLES * k : N_VARIABLES * (k + 1)], self.omega_fine, gamma_grid, gamma_norm,
+                self.products, self.encounter_rad, self.mean_yaw_rad, self.row, self.n_sub, floor, fine,
+                spread, out,
+            )  # fmt: skip
+            total += out
+        return total
 
     def negative_log_likelihood(self, x: npt.NDArray[np.float64]) -> float:
         """Whittle's negative log-likelihood plus the gamma prior [-]; 1e300 where the model is singular."""
         total, _ = _whittle(self.parts(x), self.measured)
         if not math.isfinite(total):
             return 1e300
-        return self.weight * total + 0.5 * ((x[4] - GAMMA_PRIOR[0]) / GAMMA_PRIOR[1]) ** 2
+        gammas = np.asarray(x)[4::N_VARIABLES]
+        return self.weight * total + 0.5 * float(np.sum(((gammas - GAMMA_PRIOR[0]) / GAMMA_PRIOR[1]) ** 2))
 
     def mean_deviance(self, x: npt.NDArray[np.float64]) -> float:
         """Mean over bins and channels of tr(M^-1 C) - ln det(M^-1 C) - 3: 0 for a perfect fit [-]."""
         _, deviance = _whittle(self.parts(x), self.measured)
         return deviance / (self.measured.shape[0] * N_CHANNELS)
+
+    @property
+    def observations(self) -> float:
+        """Independent observations in the fit (bins x their weight) [-], for the information criterion."""
+        return self.measured.shape[0] * self.weight
 
 
 def _welch_row(n_sub: int, n_seg: int) -> npt.NDArray[np.float64]:
@@ -669,24 +701,26 @@ def estimate_sea_state(
         weight=spectra.degrees_of_freedom / _HANN_BINS_PER_INDEPENDENT,
         mean_yaw_rad=checked.mean_yaw_rad,
     )
-    best = _fit(problem, omega_b, auto[:, 0])
-    misfit = problem.mean_deviance(best)
-    uncertainty = _uncertainty(problem, best, settings.uncertainty_inflation)
-    sea = EarthSeaState(
-        hs_m=math.exp(best[0]),
-        tp_s=math.exp(best[1]),
-        direction_from_rad=wrap_pi(float(best[2])),
-        spreading_exponent=math.exp(best[3]),
-        gamma=float(best[4]),
-        stamp_s=checked.end_s,
-    )
+    one = _fit_one(problem, omega_b, auto[:, 0])
+    best = one
+    misfit = problem.mean_deviance(one)
+    if misfit > settings.bimodal_misfit:
+        two = _fit_two(problem, one)
+        # Two systems when they explain the spectra better by more than the Bayesian information criterion
+        # asks for the five more parameters, and the weaker has at least MIN_SYSTEM_ENERGY of the other's m0.
+        gain = problem.negative_log_likelihood(one) - problem.negative_log_likelihood(two)
+        log_hs = sorted((two[0], two[N_VARIABLES]))
+        energy_ratio = math.exp(2.0 * (log_hs[0] - log_hs[1]))  # weaker / stronger
+        if gain > 0.5 * N_VARIABLES * math.log(problem.observations) and energy_ratio >= MIN_SYSTEM_ENERGY:
+            best = two
+            misfit = problem.mean_deviance(two)
+    systems = _systems(problem, best, settings.uncertainty_inflation, checked.end_s)
+    sea, uncertainty = _combined(systems)
     quality = OK if misfit <= settings.max_misfit else MISFIT
-    reason = (
-        f"Hs {sea.hs_m:.2f} +- {uncertainty.hs_m:.2f} m, Tp {sea.tp_s:.1f} +- {uncertainty.tp_s:.1f} s, "
-        f"from {math.degrees(sea.direction_from_rad):.0f} +- "
-        f"{math.degrees(uncertainty.direction_rad):.0f} deg ENU, s {sea.spreading_exponent:.1f}; "
-        f"misfit {misfit:.2f}"
-    )
+    reason = "; ".join(_describe(system) for system in systems)
+    if len(systems) > 1:
+        reason = f"two systems: {reason}; combined Hs {sea.hs_m:.2f} m"
+    reason += f"; misfit {misfit:.2f}"
     if quality == MISFIT:
         reason += f" > {settings.max_misfit:g}: the fitted sea does not explain the motions"
     fitted = hermitian_matrices(problem.parts(best)) * np.outer(scale, scale)
@@ -698,42 +732,127 @@ def estimate_sea_state(
         checked.mean_yaw_rad,
         misfit,
         FittedSpectra(omega_b, measured, fitted),
+        tuple(systems),
     )
 
 
-def _fit(
+def _describe(system: WaveSystem) -> str:
+    sea, sigma = system.sea_state, system.uncertainty
+    return (
+        f"Hs {sea.hs_m:.2f} +- {sigma.hs_m:.2f} m, Tp {sea.tp_s:.1f} +- {sigma.tp_s:.1f} s, from "
+        f"{math.degrees(sea.direction_from_rad):.0f} +- {math.degrees(sigma.direction_rad):.0f} deg ENU, "
+        f"s {sea.spreading_exponent:.1f}"
+    )
+
+
+def _systems(
+    problem: _Problem, x: npt.NDArray[np.float64], inflation: float, stamp_s: float
+) -> list[WaveSystem]:
+    """The fitted systems, the more energetic first, with their standard deviations (one Hessian of all the
+    variables: the systems' errors are correlated)."""
+    sigma = _standard_deviations(problem, x) * inflation
+    systems = []
+    for k in range(x.size // N_VARIABLES):
+        v, e = x[N_VARIABLES * k : N_VARIABLES * (k + 1)], sigma[N_VARIABLES * k : N_VARIABLES * (k + 1)]
+        sea = EarthSeaState(
+            hs_m=math.exp(v[0]),
+            tp_s=math.exp(v[1]),
+            direction_from_rad=wrap_pi(float(v[2])),
+            spreading_exponent=math.exp(v[3]),
+            gamma=float(v[4]),
+            stamp_s=stamp_s,
+        )
+        systems.append(
+            WaveSystem(
+                sea,
+                Uncertainty(
+                    hs_m=sea.hs_m * e[0],
+                    tp_s=sea.tp_s * e[1],
+                    direction_rad=float(e[2]),
+                    spreading_exponent=sea.spreading_exponent * e[3],
+                    gamma=float(e[4]),
+                ),
+            )
+        )
+    return sorted(systems, key=lambda system: -system.sea_state.hs_m)
+
+
+def _combined(systems: list[WaveSystem]) -> tuple[EarthSeaState, Uncertainty]:
+    """One sea state for a decision: the total Hs = sqrt(sum Hs_k^2) (its sigma from the systems' sigmas,
+    their correlation neglected) with the period, direction, spreading and gamma of the more energetic
+    system."""
+    main = systems[0]
+    if len(systems) == 1:
+        return main.sea_state, main.uncertainty
+    hs = math.sqrt(sum(system.sea_state.hs_m**2 for system in systems))
+    hs_sigma = (
+        math.sqrt(sum((system.sea_state.hs_m * system.uncertainty.hs_m) ** 2 for system in systems)) / hs
+    )
+    return dataclasses.replace(main.sea_state, hs_m=hs), dataclasses.replace(main.uncertainty, hs_m=hs_sigma)
+
+
+def _minimise(problem: _Problem, x0: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    result = optimize.minimize(
+        problem.negative_log_likelihood,
+        x0,
+        method="L-BFGS-B",
+        bounds=_BOUNDS * (x0.size // N_VARIABLES),
+        options={"maxiter": 80 * (x0.size // N_VARIABLES), "ftol": 1e-7},
+    )
+    return np.asarray(result.x, dtype=np.float64)
+
+
+def _best_refined(
+    problem: _Problem, starts: list[npt.NDArray[np.float64]], n_refined: int = 2
+) -> npt.NDArray[np.float64]:
+    """The starts screened by their likelihood, the best ``n_refined`` refined, the best of those."""
+    screened = sorted(starts, key=problem.negative_log_likelihood)[:n_refined]
+    return min((_minimise(problem, x0) for x0 in screened), key=problem.negative_log_likelihood)
+
+
+def _fit_one(
     problem: _Problem, omega_b: npt.NDArray[np.float64], heave_auto: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
-    """Several starts around the compass (the mirror minima), the best few refined (L-BFGS-B)."""
+    """One system: starts every 45 deg around the compass (the mirror minima) at the heave spectrum's peak
+    period, each with the Hs that gives the measured heave variance (the model is quadratic in Hs)."""
     tp0 = min(max(2.0 * math.pi / float(omega_b[int(np.argmax(heave_auto))]), 3.0), 24.0)
     starts = []
     for direction in np.arange(8) * (math.pi / 4.0):
-        x = np.array([0.0, math.log(tp0), direction, math.log(4.0), 2.5])
-        # Hs from the heave variance: the model is quadratic in Hs.
+        x = np.array([0.0, math.log(tp0), direction, math.log(4.0), GAMMA_PRIOR[0]])
         model_heave = float(np.sum(problem.parts(x)[:, 0] - problem.floor[0]))
         measured_heave = float(np.sum(problem.measured[:, 0]))
         x[0] = 0.5 * math.log(max(measured_heave, 1e-12) / max(model_heave, 1e-12))
         x[0] = min(max(x[0], _BOUNDS[0][0]), _BOUNDS[0][1])
-        starts.append((problem.negative_log_likelihood(x), x))
-    starts.sort(key=lambda item: item[0])
-    results = [
-        optimize.minimize(
-            problem.negative_log_likelihood,
-            x0,
-            method="L-BFGS-B",
-            bounds=_BOUNDS,
-            options={"maxiter": 80, "ftol": 1e-7},
-        )
-        for _, x0 in starts[:2]
-    ]
-    best = min(results, key=lambda r: r.fun)
-    return np.asarray(best.x, dtype=np.float64)
+        starts.append(x)
+    return _best_refined(problem, starts)
 
 
-def _uncertainty(problem: _Problem, x: npt.NDArray[np.float64], inflation: float) -> Uncertainty:
-    """Standard deviations from the inverse Hessian of the negative log-likelihood (central differences in
-    the fitted variables ln Hs, ln Tp, direction, ln s, gamma)."""
-    steps = np.array([0.02, 0.02, 0.02, 0.05, 0.05])
+def _fit_two(problem: _Problem, one: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Two systems (wind sea and swell): the single system's fit shares its energy with a second system of
+    a longer or a shorter period from any of four directions."""
+    starts = []
+    for ratio in (1.6, 1.0 / 1.6):
+        for turn in np.arange(4) * (math.pi / 2.0):
+            main = one.copy()
+            main[0] += 0.5 * math.log(0.7)
+            other = np.array(
+                [
+                    one[0] + 0.5 * math.log(0.3),
+                    one[1] + math.log(ratio),
+                    one[2] + turn,
+                    math.log(4.0),
+                    GAMMA_PRIOR[0],
+                ]
+            )
+            other[1] = min(max(other[1], _BOUNDS[1][0]), _BOUNDS[1][1])
+            starts.append(np.concatenate([main, other]))
+    return _best_refined(problem, starts)
+
+
+def _standard_deviations(problem: _Problem, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Standard deviations of the fitted variables (ln Hs, ln Tp, direction, ln s, gamma per system) from the
+    inverse Hessian of the negative log-likelihood (central differences); NaN where it is not positive."""
+    steps = np.tile([0.02, 0.02, 0.02, 0.05, 0.05], x.size // N_VARIABLES)
     n = x.size
     f0 = problem.negative_log_likelihood(x)
     hessian = np.empty((n, n))
@@ -755,15 +874,7 @@ def _uncertainty(problem: _Problem, x: npt.NDArray[np.float64], inflation: float
                 value = corners / (4.0 * steps[i] * steps[j])
             hessian[i, j] = hessian[j, i] = value
     try:
-        covariance = np.linalg.inv(hessian)
-        variance = np.diag(covariance)
+        variance = np.diag(np.linalg.inv(hessian))
     except np.linalg.LinAlgError:
         variance = np.full(n, np.nan)
-    sigma = np.sqrt(np.where(variance > 0.0, variance, np.nan)) * inflation
-    return Uncertainty(
-        hs_m=math.exp(x[0]) * sigma[0],
-        tp_s=math.exp(x[1]) * sigma[1],
-        direction_rad=float(sigma[2]),
-        spreading_exponent=math.exp(x[3]) * sigma[3],
-        gamma=float(sigma[4]),
-    )
+    return np.sqrt(np.where(variance > 0.0, variance, np.nan))
