@@ -17,11 +17,15 @@ pitch at the CG, and the yaw for the mean heading; the ship at zero speed, so no
    spectral kernel so that a narrow roll resonance is compared like with like.
 4. **Fit**: the five parameters (Hs, Tp, mean direction, spreading s, gamma) that maximise the Whittle
    likelihood of the measured cross-spectral matrices (complex Wishart with the Welch estimate's degrees of
-   freedom) over the informative band, with each channel's sensor noise and a relative model-error floor
-   on the diagonal.  The phases of the cross-spectra (heave-pitch: from ahead or astern; heave-roll: from
-   port or starboard) resolve the 180 deg and port/starboard ambiguities; several starts around the compass
-   keep the fit out of the mirror minima.
-5. **Uncertainty**: from the curvature of the negative log-likelihood at the optimum (the inverse Hessian),
+   freedom) over the informative band, with each channel's sensor noise and a small floor for unmodelled
+   motions on the diagonal, and a normal prior on gamma.  The phases of the cross-spectra (heave-pitch:
+   from ahead or astern; heave-roll: from port or starboard) resolve the 180 deg and port/starboard
+   ambiguities; several starts around the compass keep the fit out of the mirror minima.  The likelihood
+   is one compiled kernel (:func:`_model_parts`, :func:`_whittle`).
+5. **Two systems** (wind sea and swell) when one leaves a misfit over ``bimodal_misfit``: kept when the
+   likelihood gain beats the Bayesian information criterion's price for five more parameters and the weaker
+   system has ``MIN_SYSTEM_ENERGY`` of the other's energy.
+6. **Uncertainty**: from the curvature of the negative log-likelihood at the optimum (the inverse Hessian),
    inflated by ``uncertainty_inflation`` for what the curvature does not know (the nonlinear roll, the
    spectrum not being exactly JONSWAP).  **Quality**: the misfit (mean deviance per bin and channel) against
    ``max_misfit``.
