@@ -4,7 +4,7 @@
   uncertainty and quality);
 - ``hooksim_msgs/LiftConfig`` <-> :class:`hooksim_core.model.description.LiftConfig`;
 - :class:`hooksim_core.onboard.advisor.Advice` -> ``hooksim_msgs/CapabilityAdvice``;
-- ``geometry_msgs/PoseStamped`` -> the ship yaw (REP-103);
+- ``geometry_msgs/PoseStamped`` -> the ship yaw, and heave, roll, pitch and yaw (REP-103);
 - a simulator sample (:mod:`hooksim_core.onboard.live`) -> the pose, twist, IMU, load and crane messages
   and the ``/tf`` transforms, filled in place (the simulator reuses its message objects for every sample);
 - the lift -> the ``/tf_static`` transforms (REP-105 frames: docs/conventions.md);
@@ -62,8 +62,10 @@ SIGMA_FIELDS = (
 
 def earth_sea_state(msg: SeaStateMsg) -> EarthSeaState:
     """The sea state of a message, stamped with its header's stamp [s], with its uncertainty (a standard
-    deviation of 0 = not given -> NaN; all 0 -> None) and quality ("" -> ``QUALITY_OK``)."""
-    sigmas = [float(getattr(msg, name)) for name in SIGMA_FIELDS]
+    deviation of 0 = not given -> NaN; all 0 -> None) and quality ("" -> ``QUALITY_OK``).  A message
+    decoded from an older bag's own schema (``hooksim_ros.bag.reader.decoded_messages``), which has neither
+    field, reads as not given."""
+    sigmas = [float(getattr(msg, name, 0.0)) for name in SIGMA_FIELDS]
     uncertainty = Uncertainty(*(v if v != 0.0 else math.nan for v in sigmas)) if any(sigmas) else None
     return EarthSeaState(
         hs_m=msg.significant_wave_height_m,
@@ -73,7 +75,7 @@ def earth_sea_state(msg: SeaStateMsg) -> EarthSeaState:
         gamma=msg.jonswap_gamma,
         stamp_s=stamp_to_s(msg.header.stamp),
         uncertainty=uncertainty,
-        quality=msg.quality.strip() or QUALITY_OK,
+        quality=getattr(msg, "quality", "").strip() or QUALITY_OK,
     )
 
 
@@ -144,6 +146,22 @@ def advice_msg(advice: Advice, stamp: Time, frame_id: str) -> CapabilityAdvice:
 def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
     """Yaw of the Z-Y-X (yaw, pitch, roll) decomposition of a unit quaternion [rad] (REP-103)."""
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def roll_pitch_yaw_from_quaternion(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) [rad] of the Z-Y-X decomposition of a unit quaternion (REP-103), the inverse of
+    ``hooksim_core.onboard.live.quaternion_zyx``; pitch in [-pi/2, pi/2]."""
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return roll, pitch, yaw_from_quaternion(x, y, z, w)
+
+
+def pose_motion(msg: PoseStamped) -> tuple[float, float, float, float, float]:
+    """(stamp [s], heave = position.z [m], roll, pitch, yaw [rad]) of a ship pose: one sample of a
+    ``hooksim_core.onboard.motion_records.MotionRecord``."""
+    q = msg.pose.orientation
+    roll, pitch, yaw = roll_pitch_yaw_from_quaternion(q.x, q.y, q.z, q.w)
+    return stamp_to_s(msg.header.stamp), msg.pose.position.z, roll, pitch, yaw
 
 
 def pose_yaw(msg: PoseStamped) -> tuple[float, float]:

@@ -30,6 +30,7 @@ from hooksim_core.errors import InputError
 NODES: dict[str, tuple[str, str]] = {
     "simulator": ("hooksim_ros.nodes.simulator", "simulator"),
     "sea-state": ("hooksim_ros.nodes.sea_state", "sea_state_source"),
+    "wave-estimator": ("hooksim_ros.nodes.wave_estimator", "wave_estimator"),
     "advisor": ("hooksim_ros.nodes.advisor", "capability_advisor"),
     "scene": ("hooksim_ros.nodes.scene", "scene"),
     "foxglove-bridge": ("hooksim_ros.nodes.foxglove_bridge", "foxglove_bridge"),

@@ -10,7 +10,7 @@ import argparse
 from hooksim_core.cli import positive_float
 
 SUITE_NODES = ("simulator", "sea-state", "advisor", "scene")
-NODE_NAMES = (*SUITE_NODES, "foxglove-bridge")
+NODE_NAMES = (*SUITE_NODES, "wave-estimator", "foxglove-bridge")
 
 
 def cmd_node(args: argparse.Namespace) -> int:
@@ -44,7 +44,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     node = sub.add_parser(
         "node",
-        help="run one ROS 2 node of the suite (simulator, sea-state, advisor, scene, foxglove-bridge)",
+        help="run one ROS 2 node of the suite (simulator, sea-state, wave-estimator, advisor, scene, "
+        "foxglove-bridge)",
         description="Run one node as its own process in any ROS 2 graph. ROS arguments follow as usual: "
         "--ros-args -p name:=value, --params-file FILE, -r old:=new, --log-level LEVEL. "
         "Parameters: docs/ros.md. foxglove-bridge also takes --bind HOST and --port N (before --ros-args).",
@@ -58,13 +59,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="start the whole ROS 2 suite as separate processes",
         description="Start the simulator, the sea-state source, the capability advisor and the scene as "
         "separate processes (there is no ros2 launch in the wheels). SIGTERM or Ctrl-C stops all cleanly; "
-        "when one node exits, the others are stopped. Fast DDS shared memory is cleaned up at the end.",
+        "when one node exits, the others are stopped. Fast DDS shared memory is cleaned up at the end. "
+        "--nodes simulator,wave-estimator,advisor,scene estimates the sea state from the ship's motions "
+        "instead of the radar model (run one of sea-state and wave-estimator: both publish "
+        "sea_state/estimate).",
     )
     up.add_argument(
         "--params",
         metavar="FILE",
         help="ROS 2 parameter YAML given to every node (sections: simulator, sea_state_source, "
-        "capability_advisor, or /** for all)",
+        "wave_estimator, capability_advisor, or /** for all)",
     )
     up.add_argument(
         "--nodes",
