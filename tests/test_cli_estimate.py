@@ -51,9 +51,12 @@ def csv_file(record: MotionRecord, tmp_path_factory: pytest.TempPathFactory) -> 
     return path
 
 
-def _write_bag(path: Path, record: MotionRecord | None, lift: LiftConfig | None, truth: bool) -> None:
+def _write_bag(
+    path: Path, record: MotionRecord | None, lift: LiftConfig | None, truth: bool, truth_schema: str = ""
+) -> None:
     """ship/pose at 5 Hz (every other sample of ``record``: quicker to write and read), and the latched
-    lift/config and sea_state/true once at the start."""
+    lift/config and sea_state/true (TRUTH; with ``truth_schema``, encoded with that SeaState definition)
+    once at the start."""
     from geometry_msgs.msg import PoseStamped
     from rclpy.serialization import serialize_message
 
@@ -71,7 +74,19 @@ def _write_bag(path: Path, record: MotionRecord | None, lift: LiftConfig | None,
         if lift is not None:
             channel = topic("/lift/config", "hooksim_msgs/msg/LiftConfig")
             writer.write(channel, serialize_message(lift_config_msg(lift, BAG_START_S, "base_link")), 1)
-        if truth:
+        if truth and truth_schema:
+            from mcap_ros2._dynamic import serialize_dynamic
+
+            name = "hooksim_msgs/msg/SeaState"
+            encode = serialize_dynamic(name, truth_schema)[name]
+            fields = dict(significant_wave_height_m=TRUTH.hs_m, peak_period_s=TRUTH.tp_s, jonswap_gamma=3.3)
+            fields.update(mean_direction_from_rad=TRUTH.direction_from_rad, spreading_exponent=5.0)
+            msg = {
+                "header": {"stamp": {"sec": int(BAG_START_S), "nanosec": 0}, "frame_id": "world"},
+                **fields,
+            }
+            writer.write(writer.add_topic("/sea_state/true", name, truth_schema), encode(msg), 1)
+        elif truth:
             channel = topic("/sea_state/true", "hooksim_msgs/msg/SeaState")
             msg = sea_state_msg(TRUTH, BAG_START_S, "world", "simulator")
             writer.write(channel, serialize_message(msg), 1)
@@ -163,6 +178,30 @@ def test_windows_run_from_the_first_full_window_to_the_end(
     assert ends[0] == pytest.approx(1200.0) and ends[-1] == pytest.approx(2400.0) and len(ends) == 21
     code, _, err = in_process(capsys, "estimate", "--csv", str(csv_file), "--window-s", "2500")
     assert code == 2 and "a window of 2500 s is longer than the log (2400 s of samples)" in err
+
+
+OLD_SEA_STATE = """std_msgs/Header header
+float64 significant_wave_height_m
+float64 peak_period_s
+float64 mean_direction_from_rad
+float64 spreading_exponent
+float64 jonswap_gamma
+string source"""  # hooksim_msgs/SeaState before it carried standard deviations and a quality
+
+
+def test_a_bag_with_the_older_sea_state_schema_reads(record: MotionRecord, tmp_path: Path) -> None:
+    """The truth of a bag recorded before SeaState carried uncertainties, decoded from its own schema."""
+    from hooksim_ros.bag.motions import read_bag_motions
+    from hooksim_ros.bag.schema import ros2msg_definition
+
+    current = ros2msg_definition("hooksim_msgs/msg/SeaState")
+    old_schema = OLD_SEA_STATE + current[current.index("\n===") :]  # with the Header and Time sections
+    short = MotionRecord(*(getattr(record, name)[:100] for name in MOTION_COLUMNS))
+    _write_bag(tmp_path / "old.mcap", short, None, truth=True, truth_schema=old_schema)
+    motions = read_bag_motions(tmp_path / "old.mcap")
+    (truth,) = motions.truths
+    assert (truth.hs_m, truth.tp_s, truth.stamp_s, truth.uncertainty) == (2.0, 10.0, BAG_START_S, None)
+    assert len(motions.record) == 50 and motions.lifts == []
 
 
 def test_the_pose_quaternion_gives_back_roll_pitch_and_yaw() -> None:

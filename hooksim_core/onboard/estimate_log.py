@@ -13,6 +13,7 @@ and, for people, nautical "from" [deg] (clockwise from North, 0 .. 360).
 from __future__ import annotations
 
 import bisect
+import datetime
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -231,12 +232,23 @@ def window_summary(window: WindowEstimate) -> dict[str, Any]:
     return summary
 
 
+DATE_CLOCK_S = 10 * 365 * 86400.0  # stamps from here on (1980) are dates: before, a simulation clock
+
+
+def clock_text(t_s: float) -> str:
+    """A stamp for people: ``2026-12-17 08:18:45Z`` for a date (UTC), ``6200 s`` for a simulation clock."""
+    if t_s < DATE_CLOCK_S:
+        return f"{t_s:.0f} s"
+    return f"{datetime.datetime.fromtimestamp(t_s, tz=datetime.UTC):%Y-%m-%d %H:%M:%S}Z"
+
+
 def window_line(window: WindowEstimate) -> str:
-    """One line of text: the window's end [s], the quality, and the estimate with its standard deviations
-    (or the reason there is none), then the truth and the errors where the log has a truth."""
+    """One line of text: the window's end (:func:`clock_text`), the quality, and the estimate with its
+    standard deviations (or the reason there is none), then the truth and the errors where the log has a
+    truth."""
     estimate = window.estimate
     sea, sigma = estimate.sea_state, estimate.uncertainty
-    head = f"{window.end_s:9.0f} s  {estimate.quality:<9}"
+    head = f"{clock_text(window.end_s):>11}  {estimate.quality:<9}"
     if sea is None or sigma is None:
         return f"{head}  {estimate.reason}"
     line = (
@@ -294,20 +306,27 @@ def plot_estimates(
             omega, factor * spectra.measured[:, channel, channel].real, "o-", ms=3, lw=1, label="measured"
         )
         ax.plot(omega, factor * spectra.fitted[:, channel, channel].real, lw=2, label="fitted")
-        ax.set_title(f"{name}, window ending {spectra_of.end_s:.0f} s")
+        ax.set_title(f"{name}, window ending {clock_text(spectra_of.end_s)}")
         ax.set_xlabel("frequency $\\omega$ [rad/s]")
         ax.set_ylabel(f"auto-spectrum [{unit}]")
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right")
 
-    time_s = np.array([w.end_s for w in windows])
+    # The time axis: the log's clock, or for dates minutes from the first window's start.
+    origin = windows[0].start_s if windows and windows[0].start_s >= DATE_CLOCK_S else 0.0
+    unit_s, time_label = (60.0, f"min after {clock_text(origin)}") if origin else (1.0, "s")
+
+    def axis_time(w: WindowEstimate) -> float:
+        return (w.end_s - origin) / unit_s
+
+    time_s = np.array([axis_time(w) for w in windows])
     with_numbers = [
         w for w in windows if w.estimate.sea_state is not None and w.estimate.uncertainty is not None
     ]
-    t = np.array([w.end_s for w in with_numbers])
+    t = np.array([axis_time(w) for w in with_numbers])
     usable = np.array([w.estimate.usable for w in with_numbers], dtype=bool)
     truths = [w for w in windows if w.truth is not None]
-    t_truth = np.array([w.end_s for w in truths])
+    t_truth = np.array([axis_time(w) for w in truths])
 
     def values(get: Callable[[EarthSeaState], float], of: Sequence[WindowEstimate], truth: bool) -> Any:
         return np.array([get(w.truth if truth else w.estimate.sea_state) for w in of])  # type: ignore[arg-type]
@@ -345,7 +364,7 @@ def plot_estimates(
                 if with_numbers:  # the truth on the same branch as the estimates
                     y_truth += 360.0 * np.round((np.median(y) - np.median(y_truth)) / 360.0)
             ax.plot(t_truth, y_truth, "--", color="k", lw=1.5, label="truth (sea_state/true)")
-        refused = [w.end_s for w in windows if w.estimate.sea_state is None]
+        refused = [axis_time(w) for w in windows if w.estimate.sea_state is None]
         if refused:
             ax.plot(
                 refused,
@@ -360,8 +379,8 @@ def plot_estimates(
         ax.grid(alpha=0.3)
         if row == 1:
             ax.legend(loc="upper left", ncols=5, fontsize="small")
-    axes[-1].set_xlabel("time at the window's end [s]")
+    axes[-1].set_xlabel(f"end of the window [{time_label}]")
     if time_s.size:
-        pad = max(1.0, 0.02 * float(np.ptp(time_s)))
+        pad = max(1.0 / unit_s, 0.02 * float(np.ptp(time_s)))
         axes[-1].set_xlim(float(time_s.min()) - pad, float(time_s.max()) + pad)
     save_figure(fig, path)
