@@ -20,7 +20,7 @@ from cli_helpers import in_process
 
 from hooksim_core.case_study import load_descriptions
 from hooksim_core.model.description import LiftConfig
-from hooksim_core.onboard.live import quaternion_zyx, zyx_from_quaternions
+from hooksim_core.onboard.live import quaternion_zyx
 from hooksim_core.onboard.motion_records import MOTION_COLUMNS, MotionRecord, SensorNoise, simulated_motions
 from hooksim_core.onboard.wave_estimation import EstimatorSettings
 from hooksim_core.waves.headings import ship_yaw_for_encounter_angle
@@ -202,12 +202,6 @@ def test_a_bag_with_the_older_sea_state_schema_reads(record: MotionRecord, tmp_p
     (truth,) = motions.truths
     assert (truth.hs_m, truth.tp_s, truth.stamp_s, truth.uncertainty) == (2.0, 10.0, BAG_START_S, None)
     assert len(motions.record) == 50 and motions.lifts == []
-
-
-def test_the_pose_quaternion_gives_back_roll_pitch_and_yaw() -> None:
-    roll, pitch, yaw = np.radians([[3.0, -7.0], [1.5, 2.0], [170.0, -100.0]])
-    q = np.array([quaternion_zyx(*angles) for angles in zip(roll, pitch, yaw, strict=True)]).T
-    assert np.allclose(zyx_from_quaternions(*q), (roll, pitch, yaw))
 
 
 def test_the_options_default_to_the_estimators_settings(capsys: pytest.CaptureFixture[str]) -> None:

@@ -340,18 +340,6 @@ def quaternion_zyx(phi: float, theta: float, psi: float) -> tuple[float, float, 
     )
 
 
-def zyx_from_quaternions(
-    x: npt.ArrayLike, y: npt.ArrayLike, z: npt.ArrayLike, w: npt.ArrayLike
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """(roll, pitch, yaw) [rad] of unit quaternions (x, y, z, w), arrays of one shape: the inverse of
-    :func:`quaternion_zyx` (Z-Y-X decomposition, REP-103; yaw in (-pi, pi], pitch in [-pi/2, pi/2])."""
-    x, y, z, w = (np.asarray(v, dtype=np.float64) for v in (x, y, z, w))
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return roll, pitch, yaw
-
-
 @dataclass(frozen=True)
 class ShipKinematics:
     """The ship's motion at its CG for the ROS messages (REP-103); tuples of floats.

@@ -19,13 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from hooksim_core.onboard.estimate_log import StampedLift
-from hooksim_core.onboard.live import zyx_from_quaternions
 from hooksim_core.onboard.motion_records import MotionRecord
 from hooksim_core.waves.sea_state import EarthSeaState
 from hooksim_ros.bag.layout import BagError
 from hooksim_ros.bag.reader import BagFile, decoded_messages, open_bag
 from hooksim_ros.common import stamp_to_s
-from hooksim_ros.conversions import earth_sea_state, lift_config
+from hooksim_ros.conversions import earth_sea_state, lift_config, pose_motion
 
 POSE_TOPIC = "ship/pose"
 LIFT_TOPIC = "lift/config"
@@ -72,14 +71,10 @@ def read_bag_motions(path: str | os.PathLike[str]) -> BagMotions:
         raise BagError(
             f"{bag.path} has no {POSE_TOPIC} (geometry_msgs/PoseStamped) to estimate from (topics: {known})"
         )
-    rows = []
-    for _, msg in decoded_messages(bag, pose_topic):
-        p, q = msg.pose.position, msg.pose.orientation
-        rows.append((stamp_to_s(msg.header.stamp), p.z, q.x, q.y, q.z, q.w))
+    rows = [pose_motion(msg) for _, msg in decoded_messages(bag, pose_topic)]
     if not rows:
         raise BagError(f"{bag.path}: {pose_topic} has no messages")
-    time_s, heave_m, qx, qy, qz, qw = np.array(rows, dtype=np.float64).T
-    roll, pitch, yaw = zyx_from_quaternions(qx, qy, qz, qw)
+    time_s, heave_m, roll, pitch, yaw = np.array(rows, dtype=np.float64).T
     lifts, invalid = [], 0
     lift_topic = _topic_name(bag, LIFT_TOPIC)
     for _, msg in decoded_messages(bag, lift_topic) if lift_topic else ():
