@@ -23,7 +23,7 @@ from hooksim_core.onboard.advisor import (
     prepare_table,
 )
 from hooksim_core.waves.headings import encounter_angle_rad
-from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.sea_state import EarthSeaState, Uncertainty
 
 D = math.radians
 NOW = 10_000.0
@@ -62,8 +62,20 @@ def make_table() -> CapabilityTable:
 PREPARED = prepare_table(make_table())
 
 
-def estimate(hs: float = 1.0, tp: float = 8.0, mu_deg: int = 90, age_s: float = 10.0) -> EarthSeaState:
-    return EarthSeaState(hs, tp, D(FROM_FOR_MU[mu_deg]), stamp_s=NOW - age_s)
+def estimate(
+    hs: float = 1.0,
+    tp: float = 8.0,
+    mu_deg: int = 90,
+    age_s: float = 10.0,
+    sigma_hs: float | None = None,
+    quality: str = "ok",
+) -> EarthSeaState:
+    """An estimate; ``sigma_hs`` [m]: its Hs standard deviation (None: no uncertainty given)."""
+    nan = math.nan
+    uncertainty = None if sigma_hs is None else Uncertainty(sigma_hs, 0.1, 0.05, nan, nan)
+    return EarthSeaState(
+        hs, tp, D(FROM_FOR_MU[mu_deg]), stamp_s=NOW - age_s, uncertainty=uncertainty, quality=quality
+    )
 
 
 # (id, estimate, previous status, settings, expected status, governing criterion, words in the reason)
@@ -116,6 +128,26 @@ CASES = [
         ["alpha 0.9 x limit 2.00 m = 1.80"],
     ),
     ("alpha-ok", estimate(1.75), GO, {"alpha_factor": 0.9}, GO, "relative", []),
+    # The upper bound Hs + k sigma (k = 1 by default) against alpha * limit = 2.0 m.
+    (
+        "sigma-within",
+        estimate(1.4, sigma_hs=0.12),
+        UNKNOWN,
+        {},
+        GO,
+        "relative",
+        ["GO: Hs 1.40 + 1 x 0.12 m = 1.52 m within limit 2.00 m", "utilisation 76%"],
+    ),
+    ("sigma-exceeds", estimate(1.9, sigma_hs=0.15), GO, {}, NO_GO, "relative", ["= 2.05 m exceeds limit"]),
+    ("sigma-k0", estimate(1.9, sigma_hs=0.15), GO, {"hs_sigma_factor": 0.0}, GO, "relative", ["Hs 1.90 m"]),
+    ("sigma-k2", estimate(1.5, sigma_hs=0.2), UNKNOWN, {"hs_sigma_factor": 2.0}, NO_GO, "relative", ["2 x"]),
+    ("sigma-hysteresis", estimate(1.8, sigma_hs=0.15), NO_GO, {}, NO_GO, "relative", ["1.95 m is below"]),
+    ("sigma-not-given", estimate(1.95, sigma_hs=math.nan), GO, {}, GO, "relative", ["Hs 1.95 m within"]),
+    ("sigma-negative", estimate(1.0, sigma_hs=-0.1), GO, {}, UNKNOWN, "", ["standard deviation", "-0.1"]),
+    ("sigma-inf", estimate(1.0, sigma_hs=math.inf), GO, {}, UNKNOWN, "", ["standard deviation"]),
+    ("misfit", estimate(1.0, quality="misfit"), GO, {}, UNKNOWN, "", ["flagged 'misfit'"]),
+    ("misfit-sigma", estimate(1.0, sigma_hs=0.1, quality="misfit"), GO, {}, UNKNOWN, "", ["'misfit'"]),
+    ("too-calm", estimate(0.1, quality="too_calm"), GO, {}, UNKNOWN, "", ["'too_calm'"]),
 ]
 
 
@@ -225,6 +257,8 @@ def test_the_shipped_case_study_table_is_computed_and_beam_seas_govern() -> None
         {"alpha_factor": 1.2},
         {"alpha_factor": math.nan},
         {"heading_step_deg": 0.0},
+        {"hs_sigma_factor": -1.0},
+        {"hs_sigma_factor": math.nan},
     ],
 )
 def test_settings_are_validated(bad) -> None:

@@ -6,7 +6,9 @@ The ROS advisor node (``hooksim_ros/nodes/advisor.py``) only converts messages t
 Decision rules (safety first: anything that cannot be checked is not GO):
 
 1. No capability table (none loaded, or one being computed for a new lift) -> UNKNOWN.
-2. No estimate yet; a non-finite Hs, Tp, direction or stamp; Hs < 0; Tp <= 0 -> UNKNOWN.
+2. No estimate yet; an estimate whose quality is not ok (its source flags it, e.g. "misfit": the wave
+   estimator's fit does not explain the ship's motions); a non-finite Hs, Tp, direction or stamp; Hs < 0;
+   Tp <= 0; a standard deviation of Hs that is negative or not finite -> UNKNOWN.
 3. An estimate older than ``stale_after_s`` (or stamped more than ``FUTURE_TOLERANCE_S`` in the future) ->
    UNKNOWN.
 4. No ship heading -> UNKNOWN.  Otherwise the encounter angle mu comes from the estimate's direction and the
@@ -15,12 +17,17 @@ Decision rules (safety first: anything that cannot be checked is not GO):
 6. A table cell next to (Tp, mu) without a limit because the criterion fails even in the smallest sea
    searched (note "limit below ... m") -> NO_GO.  A cell whose note is "limit above X m" counts as X (the
    largest sea searched: conservative).  A cell with no limit and no such note -> UNKNOWN.
-7. The governing criterion is the one with the smallest limiting Hs at (Tp, mu).  With the DNV-ST-N001
-   alpha factor (0 < alpha <= 1, applied to the limit) and the hysteresis h [m]:
-   previous status GO:        stays GO while Hs <= alpha * limit, else NO_GO;
-   previous status not GO:    GO only when Hs < alpha * limit - h, else NO_GO.
+7. The governing criterion is the one with the smallest limiting Hs at (Tp, mu).  The Hs judged is the
+   estimate's upper bound H = Hs + k sigma_Hs, with sigma_Hs the estimate's standard deviation of Hs (0 when
+   it states none: a wave radar, a scenario) and k = ``hs_sigma_factor`` (default 1: for a normal error a
+   one-sided 84 % bound, so that an estimate one sigma low still gives the right advice; the estimator's
+   sigma is a few per cent of Hs, so k = 1 costs about that much of the operating window, where k = 2
+   would cost twice that for 97.7 %).  With the DNV-ST-N001 alpha factor (0 < alpha <= 1, applied to the
+   limit) and the hysteresis h [m]:
+   previous status GO:        stays GO while H <= alpha * limit, else NO_GO;
+   previous status not GO:    GO only when H < alpha * limit - h, else NO_GO.
    (Coming from UNKNOWN, e.g. at start-up or after a stale estimate, needs the same margin as coming from
-   NO_GO.)
+   NO_GO.)  The utilisation is H / (alpha * limit).
 
 The advice also gives the heading with the largest margin at the current Tp: the encounter angle (on a
 ``heading_step_deg`` grid plus the current angle) whose governing limit is largest, the nearest to the
@@ -42,7 +49,7 @@ import numpy.typing as npt
 from hooksim_core.analyses.capability_table import CapabilityTable
 from hooksim_core.errors import InputError
 from hooksim_core.waves.headings import TWO_PI, encounter_angle_rad, ship_yaw_for_encounter_angle
-from hooksim_core.waves.sea_state import EarthSeaState
+from hooksim_core.waves.sea_state import QUALITY_OK, EarthSeaState
 
 # Status values; the same numbers as the constants of hooksim_msgs/msg/CapabilityAdvice.
 UNKNOWN, GO, NO_GO = 0, 1, 2
@@ -107,12 +114,15 @@ class AdvisorSettings:
         DNV-ST-N001 alpha factor on the limiting Hs [-], 0 < alpha <= 1 (1 = no reduction).
     heading_step_deg : float
         Grid of encounter angles searched for the best heading [deg], 0 < step <= 45.
+    hs_sigma_factor : float
+        k of the upper bound Hs + k sigma_Hs that is compared with the limit [-], 0 <= k <= 5 (rule 7).
     """
 
     stale_after_s: float = 300.0
     hysteresis_m: float = 0.1
     alpha_factor: float = 1.0
     heading_step_deg: float = 1.0
+    hs_sigma_factor: float = 1.0
 
     def __post_init__(self) -> None:
         checks = (
@@ -120,6 +130,7 @@ class AdvisorSettings:
             ("hysteresis_m", self.hysteresis_m, lambda v: v >= 0, ">= 0 [m]"),
             ("alpha_factor", self.alpha_factor, lambda v: 0 < v <= 1, "in (0, 1] [-]"),
             ("heading_step_deg", self.heading_step_deg, lambda v: 0 < v <= 45, "in (0, 45] [deg]"),
+            ("hs_sigma_factor", self.hs_sigma_factor, lambda v: 0 <= v <= 5, "in [0, 5] [-]"),
         )
         for name, value, ok, allowed in checks:
             if not (isinstance(value, int | float) and math.isfinite(value) and ok(value)):
@@ -141,7 +152,7 @@ class Advice:
     limiting_hs_m : tuple of float
         Limiting Hs per criterion at (Tp, mu) from the table [m], without the alpha factor.
     utilisation : float
-        Hs / (alpha * limiting Hs) of the governing criterion [-]; > 1 means above the limit.
+        (Hs + k sigma_Hs) / (alpha * limiting Hs) of the governing criterion [-]; > 1 means above the limit.
     governing_criterion : str
         Name of the criterion with the smallest limit ("" when none).
     encounter_angle_rad : float
@@ -328,6 +339,12 @@ def _best_heading(
     return float(candidates[k]), float(governing[k])
 
 
+def _hs_sigma(estimate: EarthSeaState) -> float:
+    """The estimate's standard deviation of Hs [m]; 0 when it states none (NaN or no uncertainty)."""
+    sigma = estimate.uncertainty.hs_m if estimate.uncertainty is not None else 0.0
+    return 0.0 if isinstance(sigma, float) and math.isnan(sigma) else sigma
+
+
 def _fmt_deg(angle_rad: float) -> str:
     return f"{math.degrees(angle_rad):.0f} deg"
 
@@ -365,6 +382,10 @@ def advise(
         return Advice(UNKNOWN, "not GO: no sea-state estimate received yet", criteria=criteria)
     hs, tp = estimate.hs_m, estimate.tp_s
     base: dict[str, Any] = {"hs_m": hs, "tp_s": tp, "criteria": criteria}  # the Advice fields known so far
+    if estimate.quality != QUALITY_OK:
+        return Advice(
+            UNKNOWN, f"not GO: the sea-state estimate is flagged '{estimate.quality}' by its source", **base
+        )
     values = (hs, tp, estimate.direction_from_rad, estimate.stamp_s)
     if not all(isinstance(v, int | float) and math.isfinite(v) for v in values):
         return Advice(
@@ -377,6 +398,13 @@ def advise(
         return Advice(UNKNOWN, f"not GO: the sea-state estimate has a negative Hs ({hs:g} m)", **base)
     if tp <= 0.0:
         return Advice(UNKNOWN, f"not GO: the sea-state estimate has Tp {tp:g} s (must be > 0)", **base)
+    sigma = _hs_sigma(estimate)
+    if not (math.isfinite(sigma) and sigma >= 0.0):
+        return Advice(
+            UNKNOWN,
+            f"not GO: the sea-state estimate's Hs standard deviation is {sigma} m (must be >= 0)",
+            **base,
+        )
     age = now_s - estimate.stamp_s
     if age > settings.stale_after_s:
         return Advice(
@@ -430,26 +458,30 @@ def advise(
     g = int(np.argmin(limits))
     name, limit = criteria[g], float(limits[g])
     allowed = settings.alpha_factor * limit
-    utilisation = hs / allowed if allowed > 0 else float("inf")
+    judged = hs + settings.hs_sigma_factor * sigma  # the upper bound (rule 7)
+    utilisation = judged / allowed if allowed > 0 else float("inf")
     base.update(governing_criterion=name, utilisation=utilisation if math.isfinite(utilisation) else NAN)
     alpha_text = f"alpha {settings.alpha_factor:g} x " if settings.alpha_factor != 1.0 else ""
     limit_text = f"{alpha_text}limit {limit:.2f} m" + (f" = {allowed:.2f} m" if alpha_text else "")
+    hs_text = f"Hs {hs:.2f} m"
+    if sigma > 0.0 and settings.hs_sigma_factor > 0.0:
+        hs_text = f"Hs {hs:.2f} + {settings.hs_sigma_factor:g} x {sigma:.2f} m = {judged:.2f} m"
     context = f"criterion '{name}', {where}"
     if previous_status == GO:
-        go = hs <= allowed
+        go = judged <= allowed
     else:
-        go = hs < allowed - settings.hysteresis_m
+        go = judged < allowed - settings.hysteresis_m
     if go:
-        reason = f"GO: Hs {hs:.2f} m within {limit_text} ({context}; utilisation {utilisation:.0%})"
+        reason = f"GO: {hs_text} within {limit_text} ({context}; utilisation {utilisation:.0%})"
         return Advice(GO, reason, **base)
-    if hs > allowed:
-        reason = f"NO_GO: Hs {hs:.2f} m exceeds {limit_text} ({context}; utilisation {utilisation:.0%})"
+    if judged > allowed:
+        reason = f"NO_GO: {hs_text} exceeds {limit_text} ({context}; utilisation {utilisation:.0%})"
     else:
         reason = (
-            f"NO_GO: Hs {hs:.2f} m is below {limit_text} but not by the hysteresis margin "
+            f"NO_GO: {hs_text} is below {limit_text} but not by the hysteresis margin "
             f"{settings.hysteresis_m:g} m ({context}; utilisation {utilisation:.0%})"
         )
-    if best is not None and best[1] * settings.alpha_factor > hs:
+    if best is not None and best[1] * settings.alpha_factor > judged:
         yaw = base["best_ship_yaw_rad"]
         reason += (
             f"; best heading: ship yaw {_fmt_deg(yaw)} ENU (encounter angle {_fmt_deg(best[0])}), "

@@ -5,7 +5,9 @@ yaw over the ``heading_window_s`` of pose stamps ending at the estimate's stamp,
 :class:`hooksim_core.waves.headings.MeanHeading`) and
 ``lift/config`` (hooksim_msgs/LiftConfig, latched); publishes ``advice`` (hooksim_msgs/CapabilityAdvice,
 latched: RELIABLE, TRANSIENT_LOCAL, depth 1) on every estimate and every ``publish_period_s`` (wall clock),
-and ``/diagnostics``.  The decision is ``hooksim_core.onboard.advisor.advise``.
+and ``/diagnostics``.  The decision is ``hooksim_core.onboard.advisor.advise``: an estimate flagged by its
+source (``quality`` not ok) gives UNKNOWN; one with a standard deviation of Hs is judged by its upper bound
+Hs + ``hs_sigma_factor`` x sigma.
 
 Capability tables: ``table_file`` (default: the case study's table shipped in ``hooksim_core/data``, computed
 with ``hooksim capability``, see ``hooksim_core/data/README.md``) is used for the lift configuration written
@@ -134,6 +136,13 @@ def parameter_table() -> tuple[ParameterSpec, ...]:
         spec("hysteresis_m", 0.1, "margin below alpha x limit to go back to GO [m]", 0.0, 5.0),
         spec("alpha_factor", 1.0, "DNV-ST-N001 alpha factor on the limiting Hs [-]", 0.01, 1.0),
         spec(
+            "hs_sigma_factor",
+            1.0,
+            "Hs judged = Hs + this x the estimate's standard deviation of Hs (1: a one-sided 84 % bound) [-]",
+            0.0,
+            5.0,
+        ),
+        spec(
             "heading_window_s",
             60.0,
             "the ship heading is the mean yaw over this span of ship/pose stamps up to the estimate's stamp "
@@ -202,7 +211,7 @@ class CapabilityAdvisor(Node):
     # ------------------------------------------------------------------------------------ parameters
 
     def _settings(self, changes: dict[str, Any]) -> AdvisorSettings:
-        names = ("stale_after_s", "hysteresis_m", "alpha_factor", "heading_step_deg")
+        names = ("stale_after_s", "hysteresis_m", "alpha_factor", "heading_step_deg", "hs_sigma_factor")
         values = {n: float(changes[n] if n in changes else self.get_parameter(n).value) for n in names}
         return AdvisorSettings(**values)
 
@@ -394,6 +403,7 @@ class CapabilityAdvisor(Node):
             "table_progress": job.progress if job else 0.0,
             "alpha_factor": self.settings.alpha_factor,
             "hysteresis_m": self.settings.hysteresis_m,
+            "hs_sigma_factor": self.settings.hs_sigma_factor,
             "lift_config": self.current_config.describe() if self.current_config else "(none yet)",
         }
         if self.last_advice is not None:
