@@ -204,6 +204,40 @@ def test_a_bag_with_the_older_sea_state_schema_reads(record: MotionRecord, tmp_p
     assert len(motions.record) == 50 and motions.lifts == []
 
 
+def test_windows_without_an_estimate_say_why_and_still_plot(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A log of frozen motions (a sensor that stopped): every window refused with its reason."""
+    path, plot = tmp_path / "frozen.csv", tmp_path / "frozen.png"
+    t = np.arange(0.0, 2400.0, 0.5)
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(MOTION_COLUMNS)
+        writer.writerows((time_s, 0.1, 0.01, 0.0, 1.0) for time_s in t)
+    code, out, err = in_process(capsys, "estimate", "--csv", str(path), *WINDOW, "--plot", str(plot))
+    assert code == 0, err
+    *_, first, second, overall = out.splitlines()
+    assert first.split()[:3] == ["1200", "s", "missing"] and "heave_m does not move" in first
+    assert second.split()[:3] == ["2400", "s", "missing"]
+    assert overall == "2 windows: 0 ok, 0 flagged, 2 without an estimate"
+    assert plot.read_bytes().startswith(PNG_MAGIC)
+
+
+def test_the_lift_of_a_window_is_the_one_in_force_at_its_start() -> None:
+    from hooksim_core.onboard.estimate_log import StampedLift, lift_in_force
+
+    a, b = (
+        StampedLift(stamp, LiftConfig((0.0, 0.0, 40.0), rope, 1e4))
+        for stamp, rope in ((10.0, 20.0), (500.0, 30.0))
+    )
+    assert lift_in_force([a, b], 0.0, 1200.0) is a  # none before the start: the first inside the window
+    assert (
+        lift_in_force([a, b], 400.0, 1600.0) is a
+    )  # b arrives inside the window: a is in force at its start
+    assert lift_in_force([a, b], 500.0, 1700.0) is b
+    assert lift_in_force([a, b], -1300.0, -100.0) is None and lift_in_force([], 0.0, 1.0) is None
+
+
 def test_the_options_default_to_the_estimators_settings(capsys: pytest.CaptureFixture[str]) -> None:
     from hooksim_ros.commands.estimate import ATTITUDE_NOISE_DEG, ESTIMATOR_OPTIONS, HEAVE_NOISE_M
 

@@ -298,7 +298,8 @@ def plot_estimates(
     for column, (channel, name, unit, factor) in enumerate(_SPECTRUM_PANELS):
         ax = fig.add_subplot(grid[0, column])
         if spectra is None or spectra_of is None:
-            ax.text(0.5, 0.5, "no window has spectra", ha="center", va="center", transform=ax.transAxes)
+            if column == 1:
+                ax.text(0.5, 0.5, "no window has spectra", ha="center", va="center", transform=ax.transAxes)
             ax.set_axis_off()
             continue
         omega = spectra.omega_rad_s
