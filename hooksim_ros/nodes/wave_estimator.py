@@ -21,7 +21,8 @@ estimate that falls due while the previous one still runs is skipped and counted
   OK for an OK estimate; WARN for MISFIT and for what is expected now and then (``too_short``: the window
   is filling, at start-up or after a gap; ``too_calm``: calm water), also while no clock or pose has come;
   ERROR for a refusal that means the motion data are bad (``gaps``, ``stamps``, ``missing``,
-  ``saturated``) or the ship turned (``yaw_turn``).  A refusal publishes no sea state.
+  ``saturated``; also a period without a new pose) or the ship turned (``yaw_turn``).  A refusal publishes
+  no sea state.
 
 Parameters: docs/ros.md.
 """
@@ -123,6 +124,7 @@ class WaveEstimator(Node):
         self.worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="wave-estimate")
         self.running: Future[we.WaveEstimate] | None = None
         self.next_due_s: float | None = None
+        self.estimated_up_to_s = -math.inf  # the newest pose stamp an estimate has used [s]
         self.last: we.WaveEstimate | None = None
         self.published = self.refused = self.skipped = 0
 
@@ -152,6 +154,7 @@ class WaveEstimator(Node):
         t = sample[0]
         if self.samples and t < self.samples[-1][0] - self.window_s:
             self.samples.clear()  # the clock went back by more than a window: a new run
+            self.estimated_up_to_s = -math.inf
         self.samples.append(sample)
         while self.samples and self.samples[0][0] <= t - self.window_s:
             self.samples.popleft()
@@ -185,7 +188,13 @@ class WaveEstimator(Node):
         if self.running is not None:
             self.skipped += 1
             return
-        columns = np.array(self.samples, dtype=np.float64).reshape(-1, 5).T
+        newest = self.samples[-1][0] if self.samples else -math.inf
+        if newest <= self.estimated_up_to_s:  # a whole period without a pose: the MRU feed is down
+            reason = "no ship/pose since the last estimate" if self.samples else "no ship/pose received"
+            self._finish(we.WaveEstimate(we.MISSING, reason))
+            return
+        self.estimated_up_to_s = newest
+        columns = np.array(self.samples, dtype=np.float64).T
         self.running = self.worker.submit(self._estimate, MotionRecord(*columns))
 
     def _estimate(self, record: MotionRecord) -> we.WaveEstimate:
