@@ -149,11 +149,14 @@ def mcap_ros2_decode(schema: Any, data: bytes) -> Any:
 def check_all_readers_agree(path: Path, expected: dict[str, tuple[Any, Any]] | None = None) -> None:
     """Foxglove's libraries decode every message of ``path``; the first and the last message of each topic
     decode to the same values with Foxglove's, mcap_ros2 and rosbags (and equal ``expected``'s, by topic,
-    when given); rosbags' RIHS01 hash of each type parsed from the file's schema equals the recorded one."""
+    when given); rosbags' RIHS01 hash of each type parsed from the file's schema equals the recorded one
+    (the installed type's when the bag was recorded with today's definitions; a bag recorded before a type
+    changed holds, and must keep, the older definition and its hash)."""
     from rosbags.highlevel import AnyReader
 
     foxglove = foxglove_read(path)
     ours = first_and_last(path)
+    recorded_hash = {c.topic: c.metadata.get("topic_type_hash", "") for _, c, _ in raw_messages(path)}
     assert set(ours) <= set(foxglove)
     for topic in set(foxglove) - set(ours):  # a channel without messages (e.g. /parameter_events)
         check_foxglove_report(foxglove[topic], 0)
@@ -161,7 +164,7 @@ def check_all_readers_agree(path: Path, expected: dict[str, tuple[Any, Any]] | N
         types = {c.topic: c.msgtype for c in reader.connections}
         for topic, (schema, first, last, count) in ours.items():
             check_foxglove_report(foxglove[topic], count)
-            assert reader.typestore.hash_rihs01(types[topic]) == installed_hash(schema.name), topic
+            assert reader.typestore.hash_rihs01(types[topic]) == recorded_hash[topic], topic
             for which, message in (("first", first), ("last", last)):
                 node = from_node(foxglove[topic][which])
                 assert node == mcap_ros2_decode(schema, message.data), f"{topic} {which}: mcap_ros2"
@@ -263,6 +266,8 @@ def test_a_fresh_bag_decodes_with_foxglove_rosbags_and_mcap_ros2_as_sent(
 ) -> None:
     path, expected = fresh_bag
     check_all_readers_agree(path, expected)
+    for schema, channel, _ in raw_messages(path):  # recorded with today's types: the official hashes
+        assert channel.metadata["topic_type_hash"] == installed_hash(schema.name), channel.topic
 
 
 def test_the_demo_bag_brought_up_to_date_keeps_every_message_and_decodes_everywhere(tmp_path: Path) -> None:
