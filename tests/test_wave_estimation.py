@@ -15,7 +15,13 @@ import pytest
 from hooksim_core.analyses.studies import input_transfer
 from hooksim_core.case_study import load_descriptions
 from hooksim_core.model.frequency_domain import coupled_response, linearise
-from hooksim_core.onboard.motion_records import NO_NOISE, MotionRecord, SensorNoise, simulated_motions
+from hooksim_core.onboard.motion_records import (
+    MOTION_COLUMNS,
+    NO_NOISE,
+    MotionRecord,
+    SensorNoise,
+    simulated_motions,
+)
 from hooksim_core.onboard.wave_estimation import (
     GAPS,
     MISSING,
@@ -251,3 +257,15 @@ def test_a_wind_sea_and_a_swell_are_told_apart(ship):
         )
     assert estimate.sea_state.hs_m == pytest.approx(math.hypot(2.0, 1.5), rel=0.10)
     assert estimate.sea_state.tp_s == found_wind.sea_state.tp_s
+
+
+def test_a_slow_record_is_estimated_at_its_own_rate(good_record):
+    """Poses at 1 Hz (as a slow logger keeps them): no interpolation between samples a second apart, which
+    would filter the waves."""
+    model, response, record = good_record
+    slow = MotionRecord(*(getattr(record, name)[::10] for name in MOTION_COLUMNS))
+    fast = estimate_sea_state(record, model, response)
+    estimate = estimate_sea_state(slow, model, response)
+    assert estimate.usable, estimate.reason
+    assert estimate.sea_state.hs_m == pytest.approx(fast.sea_state.hs_m, rel=0.04)
+    assert estimate.sea_state.tp_s == pytest.approx(fast.sea_state.tp_s, rel=0.04)

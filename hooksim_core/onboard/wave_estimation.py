@@ -46,6 +46,7 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 from scipy import optimize, signal
+from scipy.interpolate import CubicSpline
 
 from hooksim_core.analyses.studies import input_transfer
 from hooksim_core.errors import InputError
@@ -344,16 +345,18 @@ def check_record(record: MotionRecord, settings: EstimatorSettings) -> CheckedRe
                 f"{name} sits at its extreme in {100 * clipped:.1f} % of the samples (clipped sensor?)",
                 mean_yaw,
             )
-    fs = settings.sample_rate_hz
-    n_raw = t.size
-    rate_raw = (n_raw - 1) / (t[-1] - t[0])
-    # Anti-alias: interpolate to a uniform grid at an integer multiple of fs near the raw rate, then
-    # decimate with resample_poly's FIR (flat in the wave band).
-    factor = max(1, int(round(rate_raw / fs)))
-    fine = np.arange(t[0], t[-1], 1.0 / (fs * factor))
+    rate_raw = (t.size - 1) / (t[-1] - t[0])
+    # A uniform grid at an integer multiple of the target rate near the record's own rate (interpolation
+    # only evens out jitter), then decimation with resample_poly's anti-alias FIR (flat in the wave band).
+    # A record slower than the target stays at its own rate: interpolating between samples a second
+    # apart would itself filter the waves (-9 % in Hs from 1 Hz poses).
+    factor = int(round(rate_raw / settings.sample_rate_hz))
+    fs = settings.sample_rate_hz if factor >= 1 else rate_raw
+    factor = max(factor, 1)
+    fine = t[0] + np.arange(int(np.floor((t[-1] - t[0]) * fs * factor)) + 1) / (fs * factor)
     uniform = np.vstack([np.interp(fine, t, c) for c in columns[:3]])
     channels = signal.resample_poly(uniform, 1, factor, axis=1) if factor > 1 else uniform
-    return CheckedRecord(np.ascontiguousarray(channels), fs, float(rate_raw), mean_yaw, float(t[-1]))
+    return CheckedRecord(np.ascontiguousarray(channels), float(fs), float(rate_raw), mean_yaw, float(t[-1]))
 
 
 @dataclass(frozen=True, eq=False)
@@ -584,9 +587,13 @@ def _whittle(model: npt.NDArray[np.float64], measured: npt.NDArray[np.float64]) 
 
 @lru_cache(maxsize=1)
 def _normalisation_table() -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """A_gamma on a grid of gamma (the fit varies gamma continuously; the exact value costs a quadrature)."""
-    gamma = np.linspace(GAMMA_RANGE[0], _BOUNDS[4][1], 49)
-    return gamma, np.array([jonswap_normalisation(float(g)) for g in gamma])
+    """A_gamma on a fine grid of gamma for the kernel's linear interpolation (the fit varies gamma
+    continuously; each exact value costs a quadrature): a cubic spline in ln gamma (A is about
+    1 - 0.287 ln gamma) through 13 exact values, within 1e-5 of them between."""
+    exact = np.geomspace(GAMMA_RANGE[0], _BOUNDS[4][1], 13)
+    spline = CubicSpline(np.log(exact), [jonswap_normalisation(float(g)) for g in exact])
+    gamma = np.linspace(exact[0], exact[-1], 601)
+    return gamma, np.asarray(spline(np.log(gamma)), dtype=np.float64)
 
 
 @dataclass(frozen=True, eq=False)
