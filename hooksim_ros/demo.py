@@ -7,12 +7,18 @@ case study's computed table) publishes its advice.  This process listens to ``ad
 prints a line whenever the advice's status changes, with the simulated time and the reason.  It ends when
 the simulator reaches the end of the scenario.
 
+With ``--estimator motions`` the wave radar model is replaced by the wave estimator (``hooksim node
+wave-estimator``): the sea state comes from the ship's own motions on ``ship/pose`` (20-minute windows),
+no sea-state truth reaches the advisor, and the timeline prints each estimate against the simulator's
+truth.
+
 Recording: ``--record FILE.mcap`` starts the MCAP recorder as one more process, with the command line from
 ``hooksim_ros.bag.recorder.demo_command(path)`` (every topic, sim-time log time, stops cleanly on SIGINT).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import signal
@@ -22,6 +28,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hooksim_core.waves.headings import enu_to_compass_deg, wrap_pi
+from hooksim_core.waves.sea_state import QUALITY_OK, EarthSeaState
 from hooksim_ros.launcher import SUITE, Suite, exit_code, fastdds_shm_clean
 
 ADVISOR_TOPIC = "advice"
@@ -29,6 +37,12 @@ ADVISOR_TOPIC = "advice"
 # numba kernels inside the simulator (a minute or two on two cores, beside the other nodes starting).
 STARTUP_LIMIT_S = 300.0
 FOXGLOVE_URL = "ws://127.0.0.1:8765"  # the bridge's default host and port (hooksim_ros.nodes.foxglove_bridge)
+# Where the advisor's sea state comes from: the wave-radar model on the scenario, or the ship's own motions.
+ESTIMATORS = {"radar": "sea-state", "motions": "wave-estimator"}
+# The wave estimator's windows: 20 minutes, a new estimate every 10 minutes (about 1.5 s of wall time at
+# 400x, so that a two-system fit, a few seconds of CPU, still keeps up).
+MOTIONS_WINDOW_S = 1200.0
+MOTIONS_PERIOD_S = 600.0
 
 
 def demo_parameters(
@@ -37,22 +51,23 @@ def demo_parameters(
     output_rate_hz: float,
     clock_start_s: float,
     clock_subscribers: int = 4,
+    estimator: str = "radar",
 ) -> str:
     """The parameter YAML of the demo: one section per node.  The simulator holds its clock until
     ``clock_subscribers`` subscribe to /clock: the sea-state source, the advisor, the scene, the demo's
-    monitor (once it hears the advisor), and the recorder and the Foxglove bridge when they run."""
-    return f"""\
-# hooksim demo parameters (written by hooksim_ros/demo.py)
-simulator:
+    monitor (once it hears the advisor), and the recorder and the Foxglove bridge when they run.
+    ``estimator``: a key of ESTIMATORS."""
+    if estimator == "motions":
+        source = f"""\
+wave_estimator:
   ros__parameters:
-    time_scale: {float(time_scale)!r}
-    duration_s: {float(duration_s)!r}
-    output_rate_hz: {float(output_rate_hz)!r}
-    clock_start_s: {float(clock_start_s)!r}
-    wait_for_clock_subscribers: {int(clock_subscribers)}
-    sea_state_scenario: demo
-    ship_yaw_deg: 0.0
-    seed: 1
+    use_sim_time: true
+    window_s: {MOTIONS_WINDOW_S!r}
+    period_s: {MOTIONS_PERIOD_S!r}
+"""
+        stale_after_s = 2.0 * MOTIONS_PERIOD_S
+    else:
+        source = """\
 sea_state_source:
   ros__parameters:
     use_sim_time: true
@@ -65,11 +80,25 @@ sea_state_source:
     direction_noise_deg: 2.0
     dropout_probability: 0.02
     seed: 2
-capability_advisor:
+"""
+        # 600 s simulated are 1.5 s of wall time at 400x: a busy machine does not make the estimates stale.
+        stale_after_s = 600.0
+    return f"""\
+# hooksim demo parameters (written by hooksim_ros/demo.py)
+simulator:
+  ros__parameters:
+    time_scale: {float(time_scale)!r}
+    duration_s: {float(duration_s)!r}
+    output_rate_hz: {float(output_rate_hz)!r}
+    clock_start_s: {float(clock_start_s)!r}
+    wait_for_clock_subscribers: {int(clock_subscribers)}
+    sea_state_scenario: demo
+    ship_yaw_deg: 0.0
+    seed: 1
+{source}capability_advisor:
   ros__parameters:
     use_sim_time: true
-    # 600 s simulated are 1.5 s of wall time at 400x: a busy machine does not make the estimates stale.
-    stale_after_s: 600.0
+    stale_after_s: {stale_after_s!r}
     hysteresis_m: 0.1
     alpha_factor: 1.0
 scene:
@@ -98,6 +127,67 @@ class Timeline:
     changes: list[tuple[float, str, str]] = field(default_factory=list)
     advice_count: int = 0
     next_progress_s: float = 0.0
+    truth: list[tuple[float, EarthSeaState]] = field(default_factory=list)  # (stamp [s], sea state)
+    estimate_errors: list[tuple[float, float, float]] = field(default_factory=list)  # dHs/Hs, dTp/Tp, ddir
+
+    def on_truth(self, sea: EarthSeaState) -> None:
+        """The simulator's sea state (sea_state/true), stamped when it began to hold."""
+        self.truth.append((sea.stamp_s, sea))
+
+    def truth_over(self, start_s: float, end_s: float) -> EarthSeaState | None:
+        """The truth over a window, as an estimate from it sees it: Hs the root of the time-mean of Hs^2
+        (the energy), Tp and direction those in force at the window's middle; None before any truth."""
+        if not self.truth or self.truth[0][0] > end_s:
+            return None
+        edges = [max(stamp, start_s) for stamp, _ in self.truth] + [end_s]
+        energy = sum(
+            max(0.0, min(b, end_s) - a) * sea.hs_m**2
+            for a, b, (_, sea) in zip(edges, edges[1:], self.truth, strict=False)
+        )
+        covered = end_s - max(start_s, self.truth[0][0])
+        middle = [sea for stamp, sea in self.truth if stamp <= 0.5 * (start_s + end_s) + 1e-6] or [
+            self.truth[0][1]
+        ]
+        hs = math.sqrt(energy / covered) if covered > 0 else self.truth[-1][1].hs_m
+        return dataclasses.replace(middle[-1], hs_m=hs)
+
+    def on_estimate(self, sea: EarthSeaState, window_s: float) -> str:
+        """The line of an estimate against the truth over its window (``window_s`` [s] before its stamp)."""
+        t = self.sim_time(sea.stamp_s)
+        sigma = sea.uncertainty
+        spread = f" +- {2.0 * sigma.hs_m:.2f}" if sigma is not None and sigma.hs_m > 0.0 else ""
+        text = (
+            f"  {_hhmm(t)}  estimate Hs {sea.hs_m:.2f}{spread} m, Tp {sea.tp_s:.1f} s, from "
+            f"{enu_to_compass_deg(sea.direction_from_rad):03.0f} deg"
+        )
+        truth = self.truth_over(sea.stamp_s - window_s, sea.stamp_s)
+        if truth is not None:
+            error = math.degrees(wrap_pi(sea.direction_from_rad - truth.direction_from_rad))
+            self.estimate_errors.append(
+                ((sea.hs_m - truth.hs_m) / truth.hs_m, (sea.tp_s - truth.tp_s) / truth.tp_s, error)
+            )
+            text += (
+                f"  (truth over the window {truth.hs_m:.2f} m, {truth.tp_s:.1f} s, "
+                f"{enu_to_compass_deg(truth.direction_from_rad):03.0f} deg)"
+            )
+        if sea.quality != QUALITY_OK:
+            text += f" [{sea.quality}]"
+        return text
+
+    def estimate_summary(self) -> str | None:
+        """Median errors of the estimates against the truth, or None without any."""
+        if not self.estimate_errors:
+            return None
+        hs, tp, direction = (sorted(abs(e[k]) for e in self.estimate_errors) for k in range(3))
+        n = len(hs)
+
+        def median(values: list[float]) -> float:
+            return 0.5 * (values[(n - 1) // 2] + values[n // 2])
+
+        return (
+            f"{n} estimates from the motions against the truth: median |dHs| {100 * median(hs):.0f} %, "
+            f"|dTp| {100 * median(tp):.0f} %, |ddir| {median(direction):.0f} deg"
+        )
 
     def on_clock(self, t_s: float) -> None:
         self.last_clock_s = t_s
@@ -146,19 +236,22 @@ def run_demo(
     record: str | None = None,
     wall_limit_s: float | None = None,
     foxglove: bool = False,
+    estimator: str = "radar",
 ) -> int:
     """Run the demo; returns 0 when the suite ran to the end cleanly and advice was received.
     ``wall_limit_s``: the wall time the run may take once the simulated clock runs (default three times
     its nominal time plus a minute; the start-up before it has STARTUP_LIMIT_S).
-    ``foxglove``: also run the Foxglove bridge (a /clock subscriber too) on its default address."""
+    ``foxglove``: also run the Foxglove bridge (a /clock subscriber too) on its default address.
+    ``estimator``: where the advisor's sea state comes from (a key of ESTIMATORS)."""
     import rclpy
-    from hooksim_msgs.msg import CapabilityAdvice
+    from hooksim_msgs.msg import CapabilityAdvice, SeaState
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
-    from hooksim_ros.common import LATCHED_QOS, stamp_to_s
+    from hooksim_ros.common import LATCHED_QOS, STREAM_QOS, stamp_to_s
+    from hooksim_ros.conversions import earth_sea_state
 
     names = {CapabilityAdvice.UNKNOWN: "UNKNOWN", CapabilityAdvice.GO: "GO", CapabilityAdvice.NO_GO: "NO_GO"}
     wall_limit_s = wall_limit_s if wall_limit_s is not None else 3.0 * duration_s / time_scale + 60.0
@@ -170,7 +263,8 @@ def run_demo(
     recorder, record_note = _recorder_command(record)
     subscribers = 4 + (recorder is not None) + foxglove  # every node with use_sim_time, and this monitor
     params.write_text(
-        demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s, subscribers), encoding="utf-8"
+        demo_parameters(time_scale, duration_s, output_rate_hz, clock_start_s, subscribers, estimator),
+        encoding="utf-8",
     )
     log_dir = os.environ.get("ROS_LOG_DIR") or os.path.join(os.path.expanduser("~"), ".ros", "log")
 
@@ -187,6 +281,12 @@ def run_demo(
         "  ship heading East (yaw 0 deg ENU), waves from the south-south-east (about 15 deg forward of the "
         "starboard beam); capability table: the case study's (hooksim capability, 5 x 10,000 s per cell)"
     )
+    if estimator == "motions":
+        print(
+            f"  sea state: estimated from the ship's motions (hooksim node wave-estimator, "
+            f"{MOTIONS_WINDOW_S / 60:.0f}-minute windows every {MOTIONS_PERIOD_S / 60:.0f} minutes); the "
+            "advisor gets no sea-state truth; each estimate is shown against it"
+        )
     print(f"  {record_note}")
     if foxglove:
         print(f"  live: Foxglove WebSocket server on {FOXGLOVE_URL} (Foxglove: Open connection)")
@@ -194,8 +294,9 @@ def run_demo(
     print("  sim time  advice   reason")
 
     lines: list[str] = []
+    nodes = tuple(ESTIMATORS[estimator] if name == ESTIMATORS["radar"] else name for name in SUITE)
     suite = Suite(
-        nodes=(*SUITE, "foxglove-bridge") if foxglove else SUITE,
+        nodes=(*nodes, "foxglove-bridge") if foxglove else nodes,
         params_file=str(params),
         output=lines.append,  # node output is kept and shown only if something goes wrong
         extra_commands={"recorder": recorder} if recorder else {},
@@ -215,6 +316,15 @@ def run_demo(
             print(line, flush=True)
 
     advice = node.create_subscription(CapabilityAdvice, ADVISOR_TOPIC, on_advice, LATCHED_QOS)
+    if estimator == "motions":
+
+        def on_estimate(msg: SeaState) -> None:
+            print(timeline.on_estimate(earth_sea_state(msg), MOTIONS_WINDOW_S), flush=True)
+
+        node.create_subscription(
+            SeaState, "sea_state/true", lambda m: timeline.on_truth(earth_sea_state(m)), LATCHED_QOS
+        )
+        node.create_subscription(SeaState, "sea_state/estimate", on_estimate, STREAM_QOS)
     clock = None  # subscribed once the advisor is matched: the simulator holds its clock until then
 
     clock_started_s: float | None = None  # time.monotonic() of the first /clock
@@ -273,6 +383,9 @@ def run_demo(
         f"  {_hhmm(simulated)}  end      {simulated:.0f} s simulated in {wall:.1f} s wall "
         f"({simulated / wall if wall > 0 else 0:.0f}x); {timeline.advice_count} advice messages"
     )
+    summary = timeline.estimate_summary()
+    if summary is not None:
+        print(f"  {summary}")
     print(f"  {fastdds_shm_clean()}")
     problems = []
     if why == "stop":

@@ -857,7 +857,7 @@ def _fit_two(problem: _Problem, one: npt.NDArray[np.float64]) -> npt.NDArray[np.
             )
             other[1] = min(max(other[1], _BOUNDS[1][0]), _BOUNDS[1][1])
             starts.append(np.concatenate([main, other]))
-    return _best_refined(problem, starts)
+    return _best_refined(problem, starts, n_refined=1)  # a ten-variable refinement costs as much as five
 
 
 def _standard_deviations(problem: _Problem, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:

@@ -38,6 +38,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         output_rate_hz=args.output_rate,
         record=args.record,
         foxglove=args.foxglove,
+        estimator=args.estimator,
     )
 
 
@@ -112,5 +113,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--foxglove",
         action="store_true",
         help="also run the Foxglove bridge (hooksim node foxglove-bridge) on ws://127.0.0.1:8765",
+    )
+    demo.add_argument(
+        "--estimator",
+        choices=("radar", "motions"),
+        default="radar",
+        help="the advisor's sea state: the wave-radar model on the scenario (hooksim node sea-state), or "
+        "estimated from the ship's own motions (hooksim node wave-estimator; no truth reaches the advisor) "
+        "(default %(default)s)",
     )
     demo.set_defaults(handler=cmd_demo)
