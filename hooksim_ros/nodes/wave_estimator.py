@@ -216,6 +216,8 @@ class WaveEstimator(Node):
             sea = replace(estimate.sea_state, uncertainty=estimate.uncertainty, quality=estimate.quality)
             self.publisher.publish(sea_state_msg(sea, sea.stamp_s, self.frame_id, SOURCE))
             self.published += 1
+            log = self.get_logger().info if estimate.quality == we.OK else self.get_logger().warn
+            log(f"sea state ({estimate.quality}): {estimate.reason}")
         self._publish_diagnostics()
 
     def _publish_diagnostics(self) -> None:
