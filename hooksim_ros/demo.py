@@ -39,10 +39,11 @@ STARTUP_LIMIT_S = 300.0
 FOXGLOVE_URL = "ws://127.0.0.1:8765"  # the bridge's default host and port (hooksim_ros.nodes.foxglove_bridge)
 # Where the advisor's sea state comes from: the wave-radar model on the scenario, or the ship's own motions.
 ESTIMATORS = {"radar": "sea-state", "motions": "wave-estimator"}
-# The wave estimator's windows: 20 minutes, a new estimate every 10 minutes (about 1.5 s of wall time at
-# 400x, so that a two-system fit, a few seconds of CPU, still keeps up).
+# The wave estimator's windows: 20 minutes, a new estimate every 15 minutes of simulated time (about 5 s of
+# wall time at the 180x a busy two-core machine reaches: one estimate, a two-system fit tried, takes a few
+# seconds of CPU there beside the simulator).
 MOTIONS_WINDOW_S = 1200.0
-MOTIONS_PERIOD_S = 600.0
+MOTIONS_PERIOD_S = 900.0
 
 
 def demo_parameters(
@@ -65,7 +66,9 @@ wave_estimator:
     window_s: {MOTIONS_WINDOW_S!r}
     period_s: {MOTIONS_PERIOD_S!r}
 """
-        stale_after_s = 2.0 * MOTIONS_PERIOD_S
+        stale_after_s = (
+            3.0 * MOTIONS_PERIOD_S
+        )  # an estimate lands a few seconds of wall time after its window
     else:
         source = """\
 sea_state_source:

@@ -69,6 +69,7 @@ from hooksim_ros.common import (
     vessel_parameters,
 )
 from hooksim_ros.conversions import lift_config, pose_motion, sea_state_msg
+from hooksim_ros.draining import DrainedGroup, drained_subscription, spin_draining, take_waiting
 
 SOURCE = "motions"
 FAILED = "failed"  # the quality of an estimate the estimator raised on (a fault: ERROR, never published)
@@ -85,6 +86,9 @@ LEVELS = {
     we.SATURATED: ERROR,
     we.YAW_TURN: ERROR,
 }
+
+
+POSE_BATCH_WAIT_S = 0.02  # pause after a trickle of poses [s]: the next wake-up takes many
 
 
 def parameter_table() -> tuple[ParameterSpec, ...]:
@@ -130,7 +134,12 @@ class WaveEstimator(Node):
 
         self.publisher = self.create_publisher(SeaState, "sea_state/estimate", STREAM_QOS)
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", STREAM_QOS)
-        self.create_subscription(PoseStamped, "ship/pose", self._on_pose, POSE_SUB_QOS)
+        # The poses are drained through a wait set of the node's own (hooksim_ros.draining): at 400x real
+        # time they come by the hundred per wall second, more than rclpy's executor takes one at a time.
+        self.drained = DrainedGroup()
+        self.pose_subscription = drained_subscription(
+            self, self.drained, PoseStamped, "ship/pose", POSE_SUB_QOS, raw=False
+        )
         self.create_subscription(LiftConfigMsg, "lift/config", self._on_lift_config, LATCHED_QOS)
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(POLL_PERIOD_S, self._poll, clock=wall)
@@ -148,6 +157,19 @@ class WaveEstimator(Node):
         return accepted()
 
     # --------------------------------------------------------------------------------------- inputs
+
+    def spin(self) -> None:
+        """Run until shutdown (what ``run_node`` runs): the poses drained, everything else every 0.1 s."""
+        spin_draining(
+            self, self.drained, self._drain, batch_wait_s=POSE_BATCH_WAIT_S, gather=POSE_SUB_QOS.depth // 4
+        )
+
+    def _drain(self) -> int:
+        """Take every ship/pose waiting; returns how many."""
+        taken = take_waiting(self.pose_subscription, raw=False)
+        for msg, _ in taken:
+            self._on_pose(msg)
+        return len(taken)
 
     def _on_pose(self, msg: PoseStamped) -> None:
         sample = pose_motion(msg)
