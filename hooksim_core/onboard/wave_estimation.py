@@ -26,9 +26,9 @@ pitch at the CG, and the yaw for the mean heading; the ship at zero speed, so no
    likelihood gain beats the Bayesian information criterion's price for five more parameters and the weaker
    system has ``MIN_SYSTEM_ENERGY`` of the other's energy.
 6. **Uncertainty**: from the curvature of the negative log-likelihood at the optimum (the inverse Hessian),
-   inflated by ``uncertainty_inflation`` for what the curvature does not know (the nonlinear roll, the
-   spectrum not being exactly JONSWAP).  **Quality**: the misfit (mean deviance per bin and channel) against
-   ``max_misfit``.
+   inflated by ``uncertainty_inflation``, with model-error floors on Tp and direction, for what the
+   curvature does not know (the nonlinear roll, the spectrum not being exactly JONSWAP).  **Quality**: the
+   misfit (mean deviance per bin and channel) against ``max_misfit``.
 
 The informative band is chosen from the transfer functions: from ``lowest_omega_rad_s`` to the highest
 frequency at which some channel still responds to ``informative_fraction`` of the wave (heave per unit
@@ -143,6 +143,11 @@ class EstimatorSettings:
         Mean deviance of the one-system fit above which two systems are tried [-].
     uncertainty_inflation : float
         Factor on the curvature's standard deviations [-].
+    tp_error_fraction, direction_error_rad : float
+        Model-error floors added in quadrature to the inflated standard deviations of Tp (a fraction of Tp
+        [-]) and of the direction [rad]: the curvature knows the spectral estimate's scatter, not that the
+        model is not the simulation (a few per cent in Tp and degrees in direction in beam seas).  The
+        three values were set on the benchmark's tuning seeds (docs/wave-estimation.md).
     calm_noise_ratio : float
         Below this ratio [-] of a channel's measured in-band variance to its sensor-noise variance in the
         band, for every channel, the water is too calm to tell.
@@ -163,7 +168,9 @@ class EstimatorSettings:
     unmodelled_fraction: float = 1e-4
     max_misfit: float = 3.0
     bimodal_misfit: float = 0.5
-    uncertainty_inflation: float = 1.0
+    uncertainty_inflation: float = 1.15
+    tp_error_fraction: float = 0.02
+    direction_error_rad: float = math.radians(2.0)
     calm_noise_ratio: float = 4.0
 
     def __post_init__(self) -> None:
@@ -725,7 +732,7 @@ def estimate_sea_state(
         if gain > 0.5 * N_VARIABLES * math.log(problem.observations) and energy_ratio >= MIN_SYSTEM_ENERGY:
             best = two
             misfit = problem.mean_deviance(two)
-    systems = _systems(problem, best, settings.uncertainty_inflation, checked.end_s)
+    systems = _systems(problem, best, settings, checked.end_s)
     sea, uncertainty = _combined(systems)
     quality = OK if misfit <= settings.max_misfit else MISFIT
     reason = "; ".join(_describe(system) for system in systems)
@@ -757,11 +764,11 @@ def _describe(system: WaveSystem) -> str:
 
 
 def _systems(
-    problem: _Problem, x: npt.NDArray[np.float64], inflation: float, stamp_s: float
+    problem: _Problem, x: npt.NDArray[np.float64], settings: EstimatorSettings, stamp_s: float
 ) -> list[WaveSystem]:
     """The fitted systems, the more energetic first, with their standard deviations (one Hessian of all the
     variables: the systems' errors are correlated)."""
-    sigma = _standard_deviations(problem, x) * inflation
+    sigma = _standard_deviations(problem, x) * settings.uncertainty_inflation
     systems = []
     for k in range(x.size // N_VARIABLES):
         v, e = x[N_VARIABLES * k : N_VARIABLES * (k + 1)], sigma[N_VARIABLES * k : N_VARIABLES * (k + 1)]
@@ -778,8 +785,8 @@ def _systems(
                 sea,
                 Uncertainty(
                     hs_m=sea.hs_m * e[0],
-                    tp_s=sea.tp_s * e[1],
-                    direction_rad=float(e[2]),
+                    tp_s=sea.tp_s * math.hypot(e[1], settings.tp_error_fraction),
+                    direction_rad=math.hypot(float(e[2]), settings.direction_error_rad),
                     spreading_exponent=sea.spreading_exponent * e[3],
                     gamma=float(e[4]),
                 ),
