@@ -24,10 +24,12 @@ from hooksim_ros.demo import demo_parameters
 BAG = REPO_ROOT / "bags" / "demo.mcap"
 INPUTS = ("/sea_state/estimate", "/ship/pose", "/lift/config")
 PLAYER = "import sys\nfrom hooksim_ros.commands.bag import main\nsys.exit(main(sys.argv[1:]))\n"
-# Half the demo's speed: the demo's stale_after_s (600 s) is then 3 s of wall time (at 800x a loaded machine
-# made estimates stale before they were answered; at 400x a cold CI machine's advisor once lost an answer of
-# the bag with /tf and the scene, 109 of 110).
-RATE = 200.0
+# A quarter of the demo's speed: the demo's stale_after_s (600 s) is then 6 s of wall time (at 800x a loaded
+# machine made estimates stale before they were answered), and the 2 Hz poses come at 200 per second.  At
+# 400x a cold CI machine's advisor lost an answer (109 of 110), and at 200x a machine busy with a benchmark
+# beside the tests did too: the advisor takes the estimates best effort (REP-2003), and under a flood of
+# poses Fast DDS dropped one.
+RATE = 100.0
 
 
 def _key(advice: Any) -> tuple[float | None, float | None]:
