@@ -26,6 +26,8 @@ import argparse
 import itertools
 import json
 import math
+import os
+import sys
 import time
 import warnings
 from dataclasses import dataclass
@@ -198,7 +200,14 @@ def summary(cases: list[Case]) -> dict:
     return out
 
 
+ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 def main() -> None:
+    if any(os.environ.get(name) != value for name, value in ONE_THREAD.items()):
+        # One core, as the estimator runs on board beside the other nodes and as its cost target is stated;
+        # it must be set before numpy starts OpenBLAS, whose idle threads spin (0.44 instead of 0.16 s).
+        os.execve(sys.executable, [sys.executable, *sys.argv], {**os.environ, **ONE_THREAD})
     warnings.simplefilter("ignore", FrequencyRangeWarning)  # the 6 s seas reach past the database's 2 rad/s
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="a small matrix (a few minutes)")

@@ -142,6 +142,9 @@ class Suite:
         env = dict(self.env if self.env is not None else os.environ)
         env.setdefault("PYTHONUNBUFFERED", "1")
         env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+        # The nodes' linear algebra is on 3 x 3 and 10 x 10 matrices: OpenBLAS's worker threads only spin.
+        # One thread took the wave estimator from 0.44 to 0.16 s of CPU per estimate.
+        env.setdefault("OPENBLAS_NUM_THREADS", "1")
         preexec = _parent_death_signal()
         commands = []
         for name in self.nodes:
