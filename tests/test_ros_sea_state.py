@@ -70,7 +70,7 @@ def test_a_clock_that_jumps_over_several_periods_gets_an_estimate_for_each() -> 
     _, sensor, _ = qos()
     stamps: list[float] = []
     with ros_node("sea_state_clock_test") as ros:
-        ros.node.create_subscription(
+        estimates = ros.node.create_subscription(
             SeaState,
             "sea_state/estimate",
             lambda m: stamps.append(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec),
@@ -86,6 +86,13 @@ def test_a_clock_that_jumps_over_several_periods_gets_an_estimate_for_each() -> 
         args = ["-p", "use_sim_time:=true", "-p", "period_s:=60.0"]
         with node_child(SEA_STATE, args) as child:
             child.wait_for_line(r"sea-state estimates from", 20)
+
+            # The clock stands still at 1000 s until the estimate comes: its one estimate is lost if it is
+            # published before this subscription is matched (best effort), so wait for both matches first.
+            def matched() -> bool:
+                return estimates.get_publisher_count() > 0 and clock.get_subscription_count() > 0
+
+            assert ros.spin_until(matched, 20), child.describe()
             assert ros.spin_until(lambda: (tick(1000.0), bool(stamps))[1], 20), child.describe()
             tick(1300.0)
             assert ros.spin_until(lambda: (tick(1300.0), len(stamps) >= 6)[1], 10), child.describe()
