@@ -154,8 +154,8 @@ def run_bimodal(matrix: dict, n_seeds: int, seed_base: int, settings: EstimatorS
                 if truth.hs_m**2 < total**2 / 3.0:
                     continue
                 # the fitted system nearest in period stands for this one
-                fitted = min(estimate.systems, key=lambda k: abs(math.log(k.sea_state.tp_s / truth.tp_s)))
-                error = wrap_pi(fitted.sea_state.direction_from_rad - truth.direction_from_rad)
+                fitted = min(estimate.systems, key=lambda k: abs(math.log(k.tp_s / truth.tp_s)))
+                error = wrap_pi(fitted.direction_from_rad - truth.direction_from_rad)
                 direction_errors.append(abs(math.degrees(error)))
     return {
         "cases": n,

@@ -250,13 +250,11 @@ def test_a_wind_sea_and_a_swell_are_told_apart(ship):
     assert estimate.reason.startswith("two systems")
     found_wind, found_swell = estimate.systems  # the more energetic first
     for found, truth in ((found_wind, wind), (found_swell, swell)):
-        assert found.sea_state.tp_s == pytest.approx(truth.tp_s, rel=0.08)
-        assert found.sea_state.hs_m == pytest.approx(truth.hs_m, rel=0.15)
-        assert (
-            abs(math.degrees(wrap_pi(found.sea_state.direction_from_rad - truth.direction_from_rad))) < 30.0
-        )
+        assert found.tp_s == pytest.approx(truth.tp_s, rel=0.08)
+        assert found.hs_m == pytest.approx(truth.hs_m, rel=0.15)
+        assert abs(math.degrees(wrap_pi(found.direction_from_rad - truth.direction_from_rad))) < 30.0
     assert estimate.sea_state.hs_m == pytest.approx(math.hypot(2.0, 1.5), rel=0.10)
-    assert estimate.sea_state.tp_s == found_wind.sea_state.tp_s
+    assert estimate.sea_state.tp_s == found_wind.tp_s
 
 
 def test_a_slow_record_is_estimated_at_its_own_rate(good_record):

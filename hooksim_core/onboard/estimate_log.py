@@ -220,7 +220,7 @@ def window_summary(window: WindowEstimate) -> dict[str, Any]:
         "misfit": _finite_or_none(estimate.misfit),
         "mean_yaw_rad": _finite_or_none(estimate.mean_yaw_rad),
         "estimate": None if sea is None else _sea_fields(sea, estimate.uncertainty),
-        "systems": [_sea_fields(s.sea_state, s.uncertainty) for s in estimate.systems]
+        "systems": [_sea_fields(s, s.uncertainty) for s in estimate.systems]
         if len(estimate.systems) > 1
         else [],
         "lift": {**window.lift.to_dict(), "source": window.lift_source},

@@ -190,14 +190,6 @@ class EstimatorSettings:
             raise InputError(f"estimator setting n_directions = {self.n_directions!r}: must be >= 8")
 
 
-@dataclass(frozen=True)
-class WaveSystem:
-    """One fitted wave system (a wind sea or a swell) and its standard deviations."""
-
-    sea_state: EarthSeaState
-    uncertainty: Uncertainty
-
-
 @dataclass(frozen=True, eq=False)
 class FittedSpectra:
     """Measured and fitted cross-spectral matrices over the band (for plots and checks).
@@ -225,27 +217,31 @@ class WaveEstimate:
     reason : str
         One line: what was found, or why there is no estimate.
     sea_state : EarthSeaState or None
-        The estimate (stamped with the window's end), None when refused.
-    uncertainty : Uncertainty or None
+        The estimate, stamped with the window's end, carrying its standard deviations (``uncertainty``)
+        and the quality; None when refused.
     mean_yaw_rad : float
         Circular mean of the ship's yaw over the window, ENU [rad] (NaN when refused before it).
     misfit : float
         Mean deviance per bin and channel [-] (NaN when refused).
     spectra : FittedSpectra or None
-    systems : tuple of WaveSystem
-        The fitted systems, the more energetic first: one, or two (wind sea and swell) when one does not
-        explain the spectra (module docstring).  ``sea_state`` is their combination: the total Hs with the
-        first system's period and direction.
+    systems : tuple of EarthSeaState
+        The fitted systems with their standard deviations, the more energetic first: one, or two (wind sea
+        and swell) when one does not explain the spectra (module docstring).  ``sea_state`` is their
+        combination: the total Hs with the first system's period and direction.
     """
 
     quality: str
     reason: str
     sea_state: EarthSeaState | None = None
-    uncertainty: Uncertainty | None = None
     mean_yaw_rad: float = math.nan
     misfit: float = math.nan
     spectra: FittedSpectra | None = None
-    systems: tuple[WaveSystem, ...] = ()
+    systems: tuple[EarthSeaState, ...] = ()
+
+    @property
+    def uncertainty(self) -> Uncertainty | None:
+        """The estimate's standard deviations (``sea_state.uncertainty``), None when refused."""
+        return None if self.sea_state is None else self.sea_state.uncertainty
 
     @property
     def usable(self) -> bool:
@@ -733,8 +729,8 @@ def estimate_sea_state(
             best = two
             misfit = problem.mean_deviance(two)
     systems = _systems(problem, best, settings, checked.end_s)
-    sea, uncertainty = _combined(systems)
     quality = OK if misfit <= settings.max_misfit else MISFIT
+    sea = dataclasses.replace(_combined(systems), quality=quality)
     reason = "; ".join(_describe(system) for system in systems)
     if len(systems) > 1:
         reason = f"two systems: {reason}; combined Hs {sea.hs_m:.2f} m"
@@ -746,7 +742,6 @@ def estimate_sea_state(
         quality,
         reason,
         sea,
-        uncertainty,
         checked.mean_yaw_rad,
         misfit,
         FittedSpectra(omega_b, measured, fitted),
@@ -754,8 +749,9 @@ def estimate_sea_state(
     )
 
 
-def _describe(system: WaveSystem) -> str:
-    sea, sigma = system.sea_state, system.uncertainty
+def _describe(sea: EarthSeaState) -> str:
+    sigma = sea.uncertainty
+    assert sigma is not None  # every fitted system carries its standard deviations
     return (
         f"Hs {sea.hs_m:.2f} +- {sigma.hs_m:.2f} m, Tp {sea.tp_s:.1f} +- {sigma.tp_s:.1f} s, from "
         f"{math.degrees(sea.direction_from_rad):.0f} +- {math.degrees(sigma.direction_rad):.0f} deg ENU, "
@@ -765,48 +761,39 @@ def _describe(system: WaveSystem) -> str:
 
 def _systems(
     problem: _Problem, x: npt.NDArray[np.float64], settings: EstimatorSettings, stamp_s: float
-) -> list[WaveSystem]:
+) -> list[EarthSeaState]:
     """The fitted systems, the more energetic first, with their standard deviations (one Hessian of all the
     variables: the systems' errors are correlated)."""
     sigma = _standard_deviations(problem, x) * settings.uncertainty_inflation
     systems = []
     for k in range(x.size // N_VARIABLES):
         v, e = x[N_VARIABLES * k : N_VARIABLES * (k + 1)], sigma[N_VARIABLES * k : N_VARIABLES * (k + 1)]
-        sea = EarthSeaState(
-            hs_m=math.exp(v[0]),
-            tp_s=math.exp(v[1]),
-            direction_from_rad=wrap_pi(float(v[2])),
-            spreading_exponent=math.exp(v[3]),
-            gamma=float(v[4]),
-            stamp_s=stamp_s,
+        hs, tp, s = math.exp(v[0]), math.exp(v[1]), math.exp(v[3])
+        sigma_k = Uncertainty(
+            hs_m=hs * e[0],
+            tp_s=tp * math.hypot(e[1], settings.tp_error_fraction),
+            direction_rad=math.hypot(float(e[2]), settings.direction_error_rad),
+            spreading_exponent=s * e[3],
+            gamma=float(e[4]),
         )
         systems.append(
-            WaveSystem(
-                sea,
-                Uncertainty(
-                    hs_m=sea.hs_m * e[0],
-                    tp_s=sea.tp_s * math.hypot(e[1], settings.tp_error_fraction),
-                    direction_rad=math.hypot(float(e[2]), settings.direction_error_rad),
-                    spreading_exponent=sea.spreading_exponent * e[3],
-                    gamma=float(e[4]),
-                ),
-            )
+            EarthSeaState(hs, tp, wrap_pi(float(v[2])), s, float(v[4]), stamp_s=stamp_s, uncertainty=sigma_k)
         )
-    return sorted(systems, key=lambda system: -system.sea_state.hs_m)
+    return sorted(systems, key=lambda system: -system.hs_m)
 
 
-def _combined(systems: list[WaveSystem]) -> tuple[EarthSeaState, Uncertainty]:
+def _combined(systems: list[EarthSeaState]) -> EarthSeaState:
     """One sea state for a decision: the total Hs = sqrt(sum Hs_k^2) (its sigma from the systems' sigmas,
     their correlation neglected) with the period, direction, spreading and gamma of the more energetic
     system."""
     main = systems[0]
     if len(systems) == 1:
-        return main.sea_state, main.uncertainty
-    hs = math.sqrt(sum(system.sea_state.hs_m**2 for system in systems))
-    hs_sigma = (
-        math.sqrt(sum((system.sea_state.hs_m * system.uncertainty.hs_m) ** 2 for system in systems)) / hs
-    )
-    return dataclasses.replace(main.sea_state, hs_m=hs), dataclasses.replace(main.uncertainty, hs_m=hs_sigma)
+        return main
+    variances = [(system.hs_m * system.uncertainty.hs_m) ** 2 for system in systems if system.uncertainty]
+    assert main.uncertainty is not None and len(variances) == len(systems)  # _systems gives every one its own
+    hs = math.sqrt(sum(system.hs_m**2 for system in systems))
+    sigma = dataclasses.replace(main.uncertainty, hs_m=math.sqrt(sum(variances)) / hs)
+    return dataclasses.replace(main, hs_m=hs, uncertainty=sigma)
 
 
 def _minimise(problem: _Problem, x0: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:

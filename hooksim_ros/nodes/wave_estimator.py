@@ -34,7 +34,6 @@ import sys
 import threading
 from collections import deque
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -235,7 +234,7 @@ class WaveEstimator(Node):
             self.refused += 1
             self.get_logger().warn(f"no sea-state estimate ({estimate.quality}): {estimate.reason}")
         else:
-            sea = replace(estimate.sea_state, uncertainty=estimate.uncertainty, quality=estimate.quality)
+            sea = estimate.sea_state  # its standard deviations and quality with it
             self.publisher.publish(sea_state_msg(sea, sea.stamp_s, self.frame_id, SOURCE))
             self.published += 1
             log = self.get_logger().info if estimate.quality == we.OK else self.get_logger().warn
