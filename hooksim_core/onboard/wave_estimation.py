@@ -572,19 +572,23 @@ def _bin_terms(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _whittle(model: npt.NDArray[np.float64], measured: npt.NDArray[np.float64]) -> tuple[float, float]:
-    """(sum of ln det M + tr(M^-1 C), sum of the deviance tr(M^-1 C) - ln det(M^-1 C) - 3) over the bins;
-    (inf, inf) when a model matrix is not positive definite."""
+def _whittle(
+    model: npt.NDArray[np.float64], measured: npt.NDArray[np.float64], with_deviance: bool
+) -> tuple[float, float]:
+    """(sum of ln det M + tr(M^-1 C), and with ``with_deviance`` the sum of the deviance
+    tr(M^-1 C) - ln det(M^-1 C) - 3, else 0) over the bins; (inf, inf) when a model matrix is not positive
+    definite.  The fit asks for the first only: the deviance's ln det C is work it does not need."""
     total = 0.0
     deviance = 0.0
     for b in range(model.shape[0]):
         logdet, trace = _bin_terms(model, measured, b)
         if math.isnan(logdet):
             return math.inf, math.inf
-        # ln det C for the deviance, from the same formula with the measured as the model
-        log_measured, _ = _bin_terms(measured, measured, b)
         total += logdet + trace
-        deviance += trace - (log_measured - logdet) - N_CHANNELS
+        if with_deviance:
+            # ln det C, from the same formula with the measured as the model
+            log_measured, _ = _bin_terms(measured, measured, b)
+            deviance += trace - (log_measured - logdet) - N_CHANNELS
     return total, deviance
 
 
@@ -633,7 +637,7 @@ class _Problem:
 
     def negative_log_likelihood(self, x: npt.NDArray[np.float64]) -> float:
         """Whittle's negative log-likelihood plus the gamma prior [-]; 1e300 where the model is singular."""
-        total, _ = _whittle(self.parts(x), self.measured)
+        total, _ = _whittle(self.parts(x), self.measured, False)
         if not math.isfinite(total):
             return 1e300
         gammas = np.asarray(x)[4::N_VARIABLES]
@@ -641,7 +645,7 @@ class _Problem:
 
     def mean_deviance(self, x: npt.NDArray[np.float64]) -> float:
         """Mean over bins and channels of tr(M^-1 C) - ln det(M^-1 C) - 3: 0 for a perfect fit [-]."""
-        _, deviance = _whittle(self.parts(x), self.measured)
+        _, deviance = _whittle(self.parts(x), self.measured, True)
         return deviance / (self.measured.shape[0] * N_CHANNELS)
 
     @property
